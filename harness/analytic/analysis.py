@@ -1,0 +1,234 @@
+"""The whole pipeline: kinematics → joint moments → decomposition → derived quantities."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Iterable, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from harness.analytic import model
+from harness.analytic.decomposition import decompose
+from harness.analytic.dynamics import (
+    Solution,
+    equation_terms,
+    solve_closed_form,
+    solve_osqp,
+    solve_tangential,
+)
+from harness.analytic.kinematics import (
+    ConstantSpeed,
+    Kinematics,
+    MotionProfile,
+    kinematics_from_profile,
+)
+from harness.params import Params
+
+Array = NDArray[np.float64]
+
+#: The ``analyze`` CSV columns, in order (SI units, angles in degrees).
+COLUMNS = (
+    "phi_deg", "t_s", "x_m", "beta_deg", "alpha_deg",
+    "Fx_N", "Fy_N", "Ft_N", "Fr_N", "FEF", "tau_s_Nm", "tau_e_Nm",
+    "Fx_tan_N", "Fy_tan_N", "tau_s_tan_Nm", "tau_e_tan_Nm",
+    "Fr_active_N", "Fr_inertial_N", "Fr_gravity_N",
+    "Ft_active_N", "Ft_inertial_N", "Ft_gravity_N",
+    "Fext_active_N", "Fext_inertial_N", "Fext_gravity_N",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Per-sample results, one array per ``analyze`` CSV column (same names and units).
+
+    F is the force both hands exert on both pushrims; ``Ft`` propels forward when positive,
+    ``Fr`` points towards the axle when positive; ``_tan`` is the F_r = 0 solution;
+    ``Fext_*`` are the F_ext of Eqs. 7–9. Extra fields: the cost J of both solutions
+    [N²·m²], the full kinematics and the parameters used.
+    """
+
+    phi_deg: Array
+    t_s: Array
+    x_m: Array
+    beta_deg: Array
+    alpha_deg: Array
+    Fx_N: Array
+    Fy_N: Array
+    Ft_N: Array
+    Fr_N: Array
+    FEF: Array
+    tau_s_Nm: Array
+    tau_e_Nm: Array
+    Fx_tan_N: Array
+    Fy_tan_N: Array
+    tau_s_tan_Nm: Array
+    tau_e_tan_Nm: Array
+    Fr_active_N: Array
+    Fr_inertial_N: Array
+    Fr_gravity_N: Array
+    Ft_active_N: Array
+    Ft_inertial_N: Array
+    Ft_gravity_N: Array
+    Fext_active_N: Array
+    Fext_inertial_N: Array
+    Fext_gravity_N: Array
+    J: Array
+    J_tan: Array
+    kinematics: Kinematics
+    params: Params
+
+    def __len__(self) -> int:
+        return len(self.t_s)
+
+    def table(self) -> Array:
+        """The CSV columns as an (N, 25) array."""
+        return np.column_stack([getattr(self, c) for c in COLUMNS])
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write the ``analyze`` CSV (header + one row per sample, full float precision)."""
+        return write_csv(path, COLUMNS, self.table())
+
+
+def write_csv(path: str | Path, header: Iterable[str], rows: ArrayLike) -> Path:
+    """Write a numeric table with a header; floats in repr precision."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(list(header))
+        for row in np.asarray(rows, dtype=float):
+            w.writerow([repr(float(v)) for v in row])
+    return path
+
+
+def read_csv(path: str | Path) -> tuple[list[str], Array]:
+    """Read a table written by :func:`write_csv`."""
+    with Path(path).open() as fh:
+        r = csv.reader(fh)
+        header = next(r)
+        rows = [[float(v) for v in row] for row in r]
+    return header, np.array(rows, dtype=float).reshape(-1, len(header))
+
+
+Solver = Literal["closed_form", "osqp"]
+
+
+def analyze_kinematics(kin: Kinematics, p: Params, solver: Solver = "closed_form") -> Analysis:
+    """Inverse dynamics, the F_r = 0 case and the decomposition on given kinematics."""
+    A, b = equation_terms(kin, p)
+    if solver not in ("closed_form", "osqp"):
+        raise ValueError(f"solver = {solver!r}: expected 'closed_form' or 'osqp'")
+    sol: Solution = solve_closed_form(A, b) if solver == "closed_form" else solve_osqp(A, b)
+    phi = model.wheel_angle(kin.x, p)
+    tan = solve_tangential(A, b, phi)
+    parts = decompose(kin, sol.tau, p)
+    Fx, Fy = sol.F[:, 0], sol.F[:, 1]
+    Ft, Fr = model.radial_tangential(Fx, Fy, kin.x, p)
+    cols: dict[str, Array] = {
+        "phi_deg": np.degrees(phi),
+        "t_s": kin.t,
+        "x_m": kin.x,
+        "beta_deg": np.degrees(kin.beta),
+        "alpha_deg": np.degrees(kin.alpha),
+        "Fx_N": Fx,
+        "Fy_N": Fy,
+        "Ft_N": Ft,
+        "Fr_N": Fr,
+        "FEF": Ft / np.hypot(Fx, Fy),
+        "tau_s_Nm": sol.tau[:, 0],
+        "tau_e_Nm": sol.tau[:, 1],
+        "Fx_tan_N": tan.F[:, 0],
+        "Fy_tan_N": tan.F[:, 1],
+        "tau_s_tan_Nm": tan.tau[:, 0],
+        "tau_e_tan_Nm": tan.tau[:, 1],
+    }
+    for name, part in parts.items():
+        ft, fr = model.radial_tangential(part.F[:, 0], part.F[:, 1], kin.x, p)
+        cols[f"Fr_{name}_N"] = fr
+        cols[f"Ft_{name}_N"] = ft
+        cols[f"Fext_{name}_N"] = part.F_ext
+    return Analysis(**cols, J=sol.cost, J_tan=tan.cost, kinematics=kin, params=p)
+
+
+def push_times(p: Params, samples: int, profile: MotionProfile) -> Array:
+    """Times [s] of ``samples`` wheel angles evenly spaced from φ0 to φf inclusive."""
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
+    x = np.linspace(0.0, p.push_distance, int(samples))
+    return profile.time_at(x)
+
+
+def analyze(
+    p: Params | None = None,
+    samples: int = 161,
+    profile: MotionProfile | None = None,
+    times: ArrayLike | None = None,
+    solver: Solver = "closed_form",
+) -> Analysis:
+    """Run the framework over one push.
+
+    By default the chair moves at ``p.speed`` and the samples are ``samples`` wheel angles
+    evenly spaced from φ0 to φf. With ``times`` [s], the samples are at those times of
+    ``profile`` instead.
+    """
+    p = p or Params()
+    profile = profile or ConstantSpeed(p.speed)
+    t = push_times(p, samples, profile) if times is None else np.asarray(times, dtype=float)
+    kin = kinematics_from_profile(t, profile, p)
+    return analyze_kinematics(kin, p, solver)
+
+
+def _signed_peak(a: Array) -> float:
+    """The value of largest magnitude, with its sign."""
+    return float(a[np.argmax(np.abs(a))])
+
+
+def summarize(r: Analysis) -> dict[str, float]:
+    """Per-push summary. Means are over time (trapezoidal), peaks are the signed value of
+    largest magnitude. Units in the key names."""
+    t = r.t_s
+    dur = float(t[-1] - t[0])
+
+    def mean(a: Array) -> float:
+        return float(np.trapezoid(a, t) / dur) if dur > 0 else float(np.mean(a))
+
+    F = np.hypot(r.Fx_N, r.Fy_N)
+    out = {
+        "speed_mean_mps": mean(r.kinematics.xd),
+        "duration_s": dur,
+        "FEF_mean": mean(r.FEF),
+        "F_peak_N": float(F.max()),
+        "Ft_mean_N": mean(r.Ft_N),
+        "Fr_mean_N": mean(r.Fr_N),
+    }
+    for part in ("active", "inertial", "gravity"):
+        out[f"Fr_{part}_mean_N"] = mean(getattr(r, f"Fr_{part}_N"))
+        out[f"Fr_{part}_peak_N"] = _signed_peak(getattr(r, f"Fr_{part}_N"))
+    out["tau_s_peak_Nm"] = _signed_peak(r.tau_s_Nm)
+    out["tau_e_peak_Nm"] = _signed_peak(r.tau_e_Nm)
+    out["tau_s_mean_Nm"] = mean(r.tau_s_Nm)
+    out["tau_e_mean_Nm"] = mean(r.tau_e_Nm)
+    out["J_mean_N2m2"] = mean(r.J)
+    out["J_tan_mean_N2m2"] = mean(r.J_tan)
+    return out
+
+
+SWEEP_COLUMNS = (
+    "speed_mps", "FEF_mean",
+    "Fr_active_mean_N", "Fr_inertial_mean_N", "Fr_gravity_mean_N",
+    "Fr_active_peak_N", "Fr_inertial_peak_N", "Fr_gravity_peak_N",
+    "F_peak_N", "tau_s_peak_Nm", "tau_e_peak_Nm", "J_mean_N2m2", "J_tan_mean_N2m2",
+)  # fmt: skip
+
+
+def sweep(speeds: Iterable[float], p: Params | None = None, samples: int = 161) -> Array:
+    """One summary row per speed [m/s], columns :data:`SWEEP_COLUMNS`."""
+    p = p or Params()
+    rows = []
+    for v in speeds:
+        s = summarize(analyze(p.replace(speed=float(v)), samples))
+        rows.append([float(v)] + [s[c] for c in SWEEP_COLUMNS[1:]])
+    return np.array(rows)

@@ -1,0 +1,141 @@
+"""Inverse kinematics (Eqs. 1, 3, 4): β, α and their derivatives from the chair's motion.
+
+Elbow branch: the seated pusher's, with the elbow behind the shoulder–hand line and flexed,
+α − β ∈ (0, π) (the forearm points further forward than the upper arm).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from harness.analytic import model
+from harness.params import Params
+
+Array = NDArray[np.float64]
+
+
+class ReachError(ValueError):
+    """The hand cannot reach the rim contact point at some wheel angle."""
+
+
+class MotionProfile:
+    """The chair's motion x(t) [m], ẋ(t) [m/s], ẍ(t) [m/s²], with t = 0 and x = 0 at φ0."""
+
+    def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array]:
+        """(x, ẋ, ẍ) at times t [s]."""
+        raise NotImplementedError
+
+    def time_at(self, x: ArrayLike) -> Array:
+        """Times [s] at which the chair has travelled x [m] (x must be reached)."""
+        raise NotImplementedError
+
+    def end_time(self, p: Params) -> float:
+        """Time [s] at which φ reaches φf."""
+        return float(self.time_at(np.array([p.push_distance]))[0])
+
+
+@dataclass(frozen=True)
+class ConstantSpeed(MotionProfile):
+    """ẋ = speed [m/s], ẍ = 0 (Section 2.2)."""
+
+    speed: float
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.speed) and self.speed > 0):
+            raise ValueError(f"speed = {self.speed!r}: must be finite and > 0 [m/s]")
+
+    def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array]:
+        t = np.asarray(t, dtype=float)
+        return self.speed * t, np.full(t.shape, self.speed), np.zeros(t.shape)
+
+    def time_at(self, x: ArrayLike) -> Array:
+        return np.asarray(x, dtype=float) / self.speed
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Reconstructed kinematics at N samples; angles [rad], rates [rad/s], [rad/s²]."""
+
+    t: Array
+    x: Array
+    xd: Array
+    xdd: Array
+    beta: Array
+    alpha: Array
+    betad: Array
+    alphad: Array
+    betadd: Array
+    alphadd: Array
+
+    @property
+    def q(self) -> Array:
+        return np.stack([self.x, self.beta, self.alpha], axis=-1)
+
+    @property
+    def qd(self) -> Array:
+        return np.stack([self.xd, self.betad, self.alphad], axis=-1)
+
+    @property
+    def qdd(self) -> Array:
+        return np.stack([self.xdd, self.betadd, self.alphadd], axis=-1)
+
+
+def arm_angles(x: ArrayLike, p: Params) -> tuple[Array, Array]:
+    """Solve c(q) = 0 (Eq. 1) for β, α [rad] at chair displacements x [m].
+
+    Raises ReachError naming the first wheel angle out of reach.
+    """
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    # Hand target relative to the shoulder.
+    rim = model.rim_point(x, p)
+    px = rim[:, 0] - p.h
+    py = rim[:, 1] - p.v
+    d = np.hypot(px, py)
+    too_far = d > p.A + p.B
+    too_near = d < abs(p.A - p.B)
+    bad = too_far | too_near
+    if bad.any():
+        i = int(np.argmax(bad))
+        phi_deg = float(np.degrees(model.wheel_angle(x[i], p)))
+        limit = (
+            f"longer than the arm length A + B = {p.A + p.B:.4f} m"
+            if too_far[i]
+            else f"shorter than |A - B| = {abs(p.A - p.B):.4f} m"
+        )
+        raise ReachError(
+            f"hand cannot reach the rim at wheel angle phi = {phi_deg:.3f} deg (x = {x[i]:.4f} m): "
+            f"shoulder-to-contact distance {d[i]:.4f} m is {limit}"
+        )
+    psi = np.arctan2(px, -py)  # direction of the shoulder→hand line from the downward vertical
+    gamma_b = np.arccos(np.clip((p.B**2 + d**2 - p.A**2) / (2 * p.B * d), -1.0, 1.0))
+    gamma_a = np.arccos(np.clip((p.A**2 + d**2 - p.B**2) / (2 * p.A * d), -1.0, 1.0))
+    return psi - gamma_b, psi + gamma_a
+
+
+def inverse_kinematics(
+    t: ArrayLike, x: ArrayLike, xd: ArrayLike, xdd: ArrayLike, p: Params
+) -> Kinematics:
+    """β, α and their first and second derivatives from x, ẋ, ẍ (Eqs. 1, 3, 4)."""
+    t, x, xd, xdd = (np.atleast_1d(np.asarray(u, dtype=float)) for u in (t, x, xd, xdd))
+    beta, alpha = arm_angles(x, p)
+    cq = model.constraint_jacobian(x, beta, alpha, p)
+    C = cq[:, :, 1:]  # ∂c/∂(β, α), (N, 2, 2), invertible when sin(α − β) ≠ 0
+    # Eq. 3: C [β̇, α̇] = −c_x ẋ
+    rates = np.linalg.solve(C, (-cq[:, :, 0] * xd[:, None])[..., None])[..., 0]
+    betad, alphad = rates[:, 0], rates[:, 1]
+    cqd = model.constraint_jacobian_rate(x, beta, alpha, xd, betad, alphad, p)
+    qd = np.stack([xd, betad, alphad], axis=-1)
+    # Eq. 4: C [β̈, α̈] = −c_x ẍ − ċ_q q̇
+    rhs = -cq[:, :, 0] * xdd[:, None] - np.einsum("nij,nj->ni", cqd, qd)
+    acc = np.linalg.solve(C, rhs[..., None])[..., 0]
+    return Kinematics(t, x, xd, xdd, beta, alpha, betad, alphad, acc[:, 0], acc[:, 1])
+
+
+def kinematics_from_profile(t: ArrayLike, profile: MotionProfile, p: Params) -> Kinematics:
+    """Inverse kinematics at times t [s] of a motion profile."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    x, xd, xdd = profile.evaluate(t)
+    return inverse_kinematics(t, x, xd, xdd, p)

@@ -1,0 +1,190 @@
+"""Table 2 of the paper: the matrices of Eq. (2), vectorised over samples.
+
+Generalised coordinates q = [x, β, α]: chair displacement x [m] (forward), upper-arm angle β
+and forearm angle α [rad] from the downward vertical, positive when the segment swings
+forward. The wheel angle is φ = x/R2 + φ0 [rad]; the hand's contact point on the rim sits at
+R1·(−cos φ, sin φ) from the axle, so φ grows as the wheel rolls forward.
+
+Equation of motion (Eq. 2):
+
+    M(q) q̈ + k(q, q̇) = k_G(q) + G(q) [Fx, Fy]ᵀ + H [τs, τe]ᵀ + Q F_roll
+
+with F = [Fx, Fy] the force the hands exert on the pushrims [N]. Two seed corrections apply
+(docs/seed-notes.md): the constraint c uses +h (shoulder ahead of the axle), and k_G holds
+gravity only (the printed −F_roll in k_G would cancel Q F_roll).
+
+Every function takes arrays of shape (N,) and returns arrays with the sample axis first.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from harness.params import Params
+
+Array = NDArray[np.float64]
+
+
+def wheel_angle(x: ArrayLike, p: Params) -> Array:
+    """φ = x/R2 + φ0 [rad] for chair displacement x [m]."""
+    return np.asarray(x, dtype=float) / p.R2 + p.phi0
+
+
+def constraint(x: ArrayLike, beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
+    """Hand–rim closure c(q) [m], shape (N, 2) (Eq. 1, Table 2 with the +h correction).
+
+    c = [hand_x − rim_x, rim_y − hand_y] with both points taken from the shoulder.
+    """
+    x, beta, alpha = np.broadcast_arrays(*(np.asarray(u, dtype=float) for u in (x, beta, alpha)))
+    phi = wheel_angle(x, p)
+    c1 = p.B * np.sin(beta) + p.A * np.sin(alpha) + p.h + p.R1 * np.cos(phi)
+    c2 = p.B * np.cos(beta) + p.A * np.cos(alpha) - p.v + p.R1 * np.sin(phi)
+    return np.stack([c1, c2], axis=-1)
+
+
+def constraint_jacobian(x: ArrayLike, beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
+    """c_q = ∂c/∂q, shape (N, 2, 3) [m per unit of q]."""
+    x, beta, alpha = np.broadcast_arrays(*(np.asarray(u, dtype=float) for u in (x, beta, alpha)))
+    phi = wheel_angle(x, p)
+    k = p.R1 / p.R2
+    out = np.empty(x.shape + (2, 3))
+    out[..., 0, 0] = -k * np.sin(phi)
+    out[..., 0, 1] = p.B * np.cos(beta)
+    out[..., 0, 2] = p.A * np.cos(alpha)
+    out[..., 1, 0] = k * np.cos(phi)
+    out[..., 1, 1] = -p.B * np.sin(beta)
+    out[..., 1, 2] = -p.A * np.sin(alpha)
+    return out
+
+
+def constraint_jacobian_rate(
+    x: ArrayLike,
+    beta: ArrayLike,
+    alpha: ArrayLike,
+    xd: ArrayLike,
+    betad: ArrayLike,
+    alphad: ArrayLike,
+    p: Params,
+) -> Array:
+    """dc_q/dt, shape (N, 2, 3)."""
+    x, beta, alpha, xd, betad, alphad = np.broadcast_arrays(
+        *(np.asarray(u, dtype=float) for u in (x, beta, alpha, xd, betad, alphad))
+    )
+    phi = wheel_angle(x, p)
+    phid = xd / p.R2
+    k = p.R1 / p.R2
+    out = np.empty(x.shape + (2, 3))
+    out[..., 0, 0] = -k * np.cos(phi) * phid
+    out[..., 0, 1] = -p.B * np.sin(beta) * betad
+    out[..., 0, 2] = -p.A * np.sin(alpha) * alphad
+    out[..., 1, 0] = -k * np.sin(phi) * phid
+    out[..., 1, 1] = -p.B * np.cos(beta) * betad
+    out[..., 1, 2] = -p.A * np.cos(alpha) * alphad
+    return out
+
+
+def mass_matrix(beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
+    """M(q), shape (N, 3, 3) [kg, kg·m, kg·m²] (Table 2)."""
+    beta, alpha = np.broadcast_arrays(np.asarray(beta, dtype=float), np.asarray(alpha, dtype=float))
+    mb = p.m_A * p.B + p.m_B * p.b
+    out = np.empty(beta.shape + (3, 3))
+    out[..., 0, 0] = p.total_mass + p.J_R / p.R2**2
+    out[..., 0, 1] = out[..., 1, 0] = mb * np.cos(beta)
+    out[..., 0, 2] = out[..., 2, 0] = p.a * p.m_A * np.cos(alpha)
+    out[..., 1, 1] = p.m_A * p.B**2 + p.m_B * p.b**2 + p.J_B
+    out[..., 1, 2] = out[..., 2, 1] = p.a * p.B * p.m_A * np.cos(alpha - beta)
+    out[..., 2, 2] = p.m_A * p.a**2 + p.J_A
+    return out
+
+
+def coriolis(beta: ArrayLike, alpha: ArrayLike, betad: ArrayLike, alphad: ArrayLike, p: Params) -> Array:
+    """k(q, q̇): generalised Coriolis and centrifugal forces, shape (N, 3) [N, N·m] (Table 2)."""
+    beta, alpha, betad, alphad = np.broadcast_arrays(
+        *(np.asarray(u, dtype=float) for u in (beta, alpha, betad, alphad))
+    )
+    mb = p.m_A * p.B + p.m_B * p.b
+    s = np.sin(alpha - beta)
+    return np.stack(
+        [
+            -p.a * alphad**2 * p.m_A * np.sin(alpha) - betad**2 * mb * np.sin(beta),
+            -p.a * p.B * alphad**2 * p.m_A * s,
+            p.a * p.B * betad**2 * p.m_A * s,
+        ],
+        axis=-1,
+    )
+
+
+def gravity(beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
+    """k_G(q): generalised gravitational forces, shape (N, 3) [N, N·m].
+
+    Table 2 without its −F_roll entry: rolling resistance enters once, through Q F_roll.
+    """
+    beta, alpha = np.broadcast_arrays(np.asarray(beta, dtype=float), np.asarray(alpha, dtype=float))
+    mb = p.m_A * p.B + p.m_B * p.b
+    return np.stack(
+        [
+            np.full(beta.shape, -p.g * p.total_mass * np.sin(p.eta)),
+            -p.g * mb * np.sin(p.eta + beta),
+            -p.a * p.g * p.m_A * np.sin(p.eta + alpha),
+        ],
+        axis=-1,
+    )
+
+
+def rim_force_map(x: ArrayLike, beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
+    """G(q): generalised forces of the hand–rim force F = [Fx, Fy], shape (N, 3, 2) (Table 2).
+
+    G = −(c_q)ᵀ diag(1, −1): F acts on the rim, −F on the hands (virtual work).
+    """
+    x, beta, alpha = np.broadcast_arrays(*(np.asarray(u, dtype=float) for u in (x, beta, alpha)))
+    phi = wheel_angle(x, p)
+    k = p.R1 / p.R2
+    out = np.empty(x.shape + (3, 2))
+    out[..., 0, 0] = k * np.sin(phi)
+    out[..., 0, 1] = k * np.cos(phi)
+    out[..., 1, 0] = -p.B * np.cos(beta)
+    out[..., 1, 1] = -p.B * np.sin(beta)
+    out[..., 2, 0] = -p.A * np.cos(alpha)
+    out[..., 2, 1] = -p.A * np.sin(alpha)
+    return out
+
+
+#: H: generalised forces of the joint moments [τs, τe] (Table 2). τs acts on the upper arm
+#: against the trunk, τe on the forearm against the upper arm; positive flexes forward.
+H = np.array([[0.0, 0.0], [1.0, -1.0], [0.0, 1.0]])
+
+#: Q: generalised force of a horizontal force on the chair (Table 2).
+Q = np.array([1.0, 0.0, 0.0])
+
+
+def radial_tangential(Fx: ArrayLike, Fy: ArrayLike, x: ArrayLike, p: Params) -> tuple[Array, Array]:
+    """(F_t, F_r) [N] of a force on the rim at the contact point of wheel angle φ(x).
+
+    F_t is positive when it propels the chair forward, F_r positive towards the axle.
+    """
+    phi = wheel_angle(x, p)
+    Fx = np.asarray(Fx, dtype=float)
+    Fy = np.asarray(Fy, dtype=float)
+    Ft = Fx * np.sin(phi) + Fy * np.cos(phi)
+    Fr = Fx * np.cos(phi) - Fy * np.sin(phi)
+    return Ft, Fr
+
+
+def rim_point(x: ArrayLike, p: Params) -> Array:
+    """Hand contact point on the rim relative to the axle [m], shape (N, 2)."""
+    phi = wheel_angle(x, p)
+    return np.stack([-p.R1 * np.cos(phi), p.R1 * np.sin(phi)], axis=-1)
+
+
+def segment_points(x: ArrayLike, beta: ArrayLike, alpha: ArrayLike, p: Params) -> dict[str, Array]:
+    """Axle, shoulder, elbow and hand positions in the ground frame [m], each (N, 2).
+
+    The axle is at (x, R2): the ground is y = 0 and the chair starts at x = 0.
+    """
+    x, beta, alpha = np.broadcast_arrays(*(np.asarray(u, dtype=float) for u in (x, beta, alpha)))
+    axle = np.stack([x, np.full(x.shape, p.R2)], axis=-1)
+    shoulder = axle + np.array([p.h, p.v])
+    elbow = shoulder + p.B * np.stack([np.sin(beta), -np.cos(beta)], axis=-1)
+    hand = elbow + p.A * np.stack([np.sin(alpha), -np.cos(alpha)], axis=-1)
+    return {"axle": axle, "shoulder": shoulder, "elbow": elbow, "hand": hand}

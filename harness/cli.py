@@ -1,0 +1,62 @@
+"""Command-line interface: a thin layer over the Python API.
+
+Each command lives in ``harness.commands.<name>`` with ``HELP`` (one line),
+``configure(parser)`` and ``run(args) -> int``; its heavy imports happen inside ``run`` (so that ``render`` can choose the OpenGL
+backend before MuJoCo is imported).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from harness.params import ParameterError, Params
+
+#: Order in ``--help``; any other module in harness.commands is listed after these.
+ORDER = ("analyze", "sweep", "validate", "compare", "render", "measured", "reproduce", "bench", "params")
+
+
+def commands() -> list[str]:
+    """Names of the command modules in ``harness.commands``."""
+    import harness.commands as pkg
+
+    found = {m.name for m in pkgutil.iter_modules(pkg.__path__) if not m.name.startswith("_")}
+    return [n for n in ORDER if n in found] + sorted(found - set(ORDER))
+
+
+def load_params(path: str | None) -> Params:
+    """The parameter set from ``--params FILE``, or Table 1."""
+    return Params.load(path) if path else Params()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m harness",
+        description="Pushrim forces in wheelchair propulsion: analytic framework checked by MuJoCo.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in commands():
+        module = importlib.import_module(f"harness.commands.{name}")
+        sp = sub.add_parser(name, help=module.HELP, description=module.__doc__)
+        sp.add_argument(
+            "--params",
+            metavar="FILE",
+            default=None,
+            help="parameter set (.toml or .json; missing keys take Table 1 values)",
+        )
+        sp.set_defaults(_module=f"harness.commands.{name}")
+        module.configure(sp)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    module = importlib.import_module(args._module)
+    try:
+        return int(module.run(args) or 0)
+    except ParameterError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,212 @@
+"""Model parameters: Table 1 of the paper plus slope, push arc and speed.
+
+One typed, validated parameter set is the single source of truth for the analytic model
+and for the MJCF model (which is edited from it through ``mujoco.MjSpec``).
+Values are SI; angles in the file and in the dataclass are in degrees (``*_deg``), with
+radian properties for computation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+
+class ParameterError(ValueError):
+    """A parameter value is missing, of the wrong type or outside its admissible range."""
+
+
+def _f(default: float, unit: str, doc: str, kind: str = "positive") -> Any:
+    return field(default=default, metadata={"unit": unit, "doc": doc, "kind": kind})
+
+
+@dataclass(frozen=True)
+class Params:
+    """Wheelchair-user model parameters (Table 1 unless stated).
+
+    ``kind`` in each field's metadata states its admissible range: ``positive`` (> 0),
+    ``nonnegative`` (>= 0), ``nonpositive`` (<= 0), ``angle`` (finite, |value| < 90 deg),
+    ``any`` (finite).
+    """
+
+    height: float = _f(1.70, "m", "person height (informational, Table 1)")
+    body_mass: float = _f(70.0, "kg", "person mass (informational, Table 1)")
+    h: float = _f(
+        0.05,
+        "m",
+        "horizontal shoulder-to-axle distance, positive with the shoulder ahead of the axle "
+        "(Table 1; the sign is the seed correction documented in docs/seed-notes.md)",
+        "any",
+    )
+    v: float = _f(0.69, "m", "vertical shoulder-to-axle distance, shoulder above axle (Table 1)")
+    B: float = _f(0.3196, "m", "upper arm length (Table 1)")
+    b: float = _f(0.1995, "m", "shoulder to upper-arm centre of mass (Table 1)")
+    A: float = _f(0.2667, "m", "forearm length, elbow to hand (Table 1)")
+    a: float = _f(0.2006, "m", "elbow to forearm + hand centre of mass (Table 1)")
+    R1: float = _f(0.2794, "m", "handrim radius (Table 1)")
+    R2: float = _f(0.3048, "m", "rear wheel radius (Table 1)")
+    J_R: float = _f(0.3716, "kg*m^2", "both rear wheels, about the axle (Table 1)")
+    J_B: float = _f(0.0333, "kg*m^2", "both upper arms, about their centre of mass (Table 1)")
+    J_A: float = _f(0.0453, "kg*m^2", "both forearms + hands, about their centre of mass (Table 1)")
+    m_A: float = _f(2.84, "kg", "both forearms + hands (Table 1)")
+    m_B: float = _f(3.45, "kg", "both upper arms (Table 1)")
+    m_R: float = _f(4.00, "kg", "both rear wheels (Table 1)")
+    m_C: float = _f(75.714, "kg", "everything except arms and wheels (Table 1)")
+    g: float = _f(9.81, "m/s^2", "gravity acceleration (Table 1)", "nonnegative")
+    F_roll: float = _f(
+        -30.0,
+        "N",
+        "total rolling resistance of both rear wheels along x, signed: negative opposes "
+        "forward motion (Table 1)",
+        "nonpositive",
+    )
+    eta_deg: float = _f(0.0, "deg", "slope angle, uphill positive (Table 2)", "angle")
+    phi0_deg: float = _f(65.0, "deg", "wheel angle at push start (Table 2)", "any")
+    phi_f_deg: float = _f(145.0, "deg", "wheel angle at push end (Table 2)", "any")
+    speed: float = _f(1.0, "m/s", "constant wheelchair speed (Section 3)")
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ParameterError(
+                    f"parameter {f.name!r} = {value!r}: expected a number [{f.metadata['unit']}]"
+                )
+            value = float(value)
+            object.__setattr__(self, f.name, value)
+            kind = f.metadata["kind"]
+            unit = f.metadata["unit"]
+            if not math.isfinite(value):
+                raise ParameterError(f"parameter {f.name!r} = {value!r}: must be finite [{unit}]")
+            if kind == "positive" and not value > 0:
+                raise ParameterError(f"parameter {f.name!r} = {value!r}: must be > 0 [{unit}]")
+            if kind == "nonnegative" and value < 0:
+                raise ParameterError(f"parameter {f.name!r} = {value!r}: must be >= 0 [{unit}]")
+            if kind == "nonpositive" and value > 0:
+                raise ParameterError(
+                    f"parameter {f.name!r} = {value!r}: must be <= 0 [{unit}] "
+                    "(it is a signed force along x; rolling resistance opposes forward motion)"
+                )
+            if kind == "angle" and not abs(value) < 90:
+                raise ParameterError(
+                    f"parameter {f.name!r} = {value!r}: must lie in (-90, 90) [{unit}]"
+                )
+        if not self.phi_f_deg > self.phi0_deg:
+            raise ParameterError(
+                f"parameter 'phi_f_deg' = {self.phi_f_deg!r}: must be > phi0_deg = "
+                f"{self.phi0_deg!r} [deg] (the push arc runs forward)"
+            )
+        if not self.b < self.B:
+            raise ParameterError(
+                f"parameter 'b' = {self.b!r}: the upper-arm centre of mass must lie on the "
+                f"upper arm, b < B = {self.B!r} [m]"
+            )
+        if not self.a < self.A:
+            raise ParameterError(
+                f"parameter 'a' = {self.a!r}: the forearm centre of mass must lie on the "
+                f"forearm, a < A = {self.A!r} [m]"
+            )
+        if not self.R1 < self.R2:
+            raise ParameterError(
+                f"parameter 'R1' = {self.R1!r}: the handrim must lie inside the wheel, "
+                f"R1 < R2 = {self.R2!r} [m]"
+            )
+
+    # --- radians -----------------------------------------------------------------------
+    @property
+    def eta(self) -> float:
+        """Slope angle η [rad]."""
+        return math.radians(self.eta_deg)
+
+    @property
+    def phi0(self) -> float:
+        """Wheel angle at push start φ0 [rad]."""
+        return math.radians(self.phi0_deg)
+
+    @property
+    def phi_f(self) -> float:
+        """Wheel angle at push end φf [rad]."""
+        return math.radians(self.phi_f_deg)
+
+    @property
+    def push_distance(self) -> float:
+        """Chair travel over the push, R2·(φf − φ0) [m]."""
+        return self.R2 * (self.phi_f - self.phi0)
+
+    @property
+    def total_mass(self) -> float:
+        """m_A + m_B + m_C + m_R [kg]."""
+        return self.m_A + self.m_B + self.m_C + self.m_R
+
+    # --- I/O ---------------------------------------------------------------------------
+    def replace(self, **changes: float) -> Params:
+        """A copy with some values changed (validated again)."""
+        unknown = sorted(set(changes) - {f.name for f in fields(self)})
+        if unknown:
+            raise ParameterError(f"unknown parameter(s) {unknown}; known: {field_names()}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, float]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], source: str = "parameters") -> Params:
+        """Build from a mapping; missing keys take Table 1 defaults, unknown keys are errors."""
+        if not isinstance(data, dict):
+            raise ParameterError(f"{source}: expected a table of parameters, got {type(data).__name__}")
+        unknown = sorted(set(data) - set(field_names()))
+        if unknown:
+            raise ParameterError(
+                f"{source}: unknown parameter(s) {unknown}; known: {field_names()}"
+            )
+        return cls(**data)
+
+    @classmethod
+    def load(cls, path: str | Path) -> Params:
+        """Load from a ``.toml`` or ``.json`` file (a flat table of the field names)."""
+        path = Path(path)
+        if not path.is_file():
+            raise ParameterError(f"parameter file {str(path)!r} does not exist")
+        text = path.read_text()
+        try:
+            if path.suffix == ".toml":
+                data = tomllib.loads(text)
+            elif path.suffix == ".json":
+                data = json.loads(text)
+            else:
+                raise ParameterError(
+                    f"parameter file {str(path)!r}: suffix {path.suffix!r} is neither .toml nor .json"
+                )
+        except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+            raise ParameterError(f"parameter file {str(path)!r} is malformed: {exc}") from exc
+        return cls.from_dict(data, source=f"parameter file {str(path)!r}")
+
+    def save(self, path: str | Path) -> None:
+        """Write to ``.toml`` or ``.json`` (with units as comments in TOML)."""
+        path = Path(path)
+        if path.suffix == ".json":
+            path.write_text(json.dumps(self.to_dict(), indent=2) + "\n")
+        elif path.suffix == ".toml":
+            lines = []
+            for f in fields(self):
+                lines.append(f"# [{f.metadata['unit']}] {f.metadata['doc']}")
+                lines.append(f"{f.name} = {getattr(self, f.name)!r}")
+            path.write_text("\n".join(lines) + "\n")
+        else:
+            raise ParameterError(f"parameter file {str(path)!r}: suffix must be .toml or .json")
+
+
+def field_names() -> list[str]:
+    """All parameter names, in declaration order."""
+    return [f.name for f in fields(Params)]
+
+
+def describe() -> list[tuple[str, float, str, str]]:
+    """(name, default, unit, description) for every parameter."""
+    p = Params()
+    return [(f.name, getattr(p, f.name), f.metadata["unit"], f.metadata["doc"]) for f in fields(p)]
