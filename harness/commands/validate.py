@@ -1,0 +1,57 @@
+"""``python -m harness validate``: every MuJoCo check, a table, JSON and Markdown reports.
+
+Exits with status 1 when any check fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from harness.commands.sweep import speeds_arg
+
+HELP = "MuJoCo forward-simulation checks of the analytic results (exit 1 on a failure)"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--speeds", type=speeds_arg, default=[0.5, 1.0, 1.5, 2.0], help="m/s, comma-separated")
+    p.add_argument("--json", default="results/validation.json", help="JSON report (a .md table is written beside it)")
+    p.add_argument(
+        "--no-profile",
+        action="store_true",
+        help="skip the variable-speed replay (harness.analytic.profiles.example_profile)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from harness.cli import load_params
+    from harness.sim.validate import validate, write_reports
+
+    p = load_params(args.params)
+    profile = None
+    if not args.no_profile:
+        from harness.analytic.profiles import example_profile
+
+        profile = example_profile(p)
+    bar = tqdm(total=1 + 3 * len(args.speeds) + (profile is not None), desc="validate", unit="step")
+
+    started = []
+
+    def progress(text: str) -> None:
+        if started:
+            bar.update(1)
+        started.append(text)
+        bar.set_postfix_str(text)
+
+    checks = validate(p, args.speeds, profile, progress=progress)
+    bar.update(1)
+    bar.close()
+    width = max(len(c.name) for c in checks)
+    print(f"{'check':{width}s}  {'value':>11s}  {'tolerance':>9s}  unit           pass")
+    for c in checks:
+        print(f"{c.name:{width}s}  {c.value:11.3e}  {c.tolerance:9.1e}  {c.unit:13s}  {'yes' if c.passed else 'NO'}")
+    write_reports(checks, args.json)
+    failed = [c.name for c in checks if not c.passed]
+    print(f"{len(checks) - len(failed)} passed, {len(failed)} failed; wrote {args.json}")
+    return 1 if failed else 0
