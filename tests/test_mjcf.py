@@ -51,7 +51,9 @@ def test_every_element_named_for_what_it_moves() -> None:
     }
     for kind, ns in names.items():
         assert all(ns), f"unnamed {kind}"
-        assert all(n == n.lower() and " " not in n for n in ns), f"{kind} names not snake_case: {ns}"
+        assert all(n == n.lower() and " " not in n for n in ns), (
+            f"{kind} names not snake_case: {ns}"
+        )
     assert names["body"] == list(sim_model.BODIES)
     assert names["joint"] == list(sim_model.JOINTS)
     assert set(names["equality"]) == set(sim_model.EQUALITIES)
@@ -104,7 +106,11 @@ def model_values_keys() -> list[str]:
 
 @pytest.mark.parametrize(
     "p",
-    [None, Params(), Params(h=0.08, v=0.66, A=0.28, m_A=3.1, J_R=0.4, R1=0.27, eta_deg=3.0, phi0_deg=70.0)],
+    [
+        None,
+        Params(),
+        Params(h=0.08, v=0.66, A=0.28, m_A=3.1, J_R=0.4, R1=0.27, eta_deg=3.0, phi0_deg=70.0),
+    ],
     ids=["file_as_written", "table1_via_spec", "other_subject_via_spec"],
 )
 def test_model_equals_parameter_set(p: Params | None) -> None:

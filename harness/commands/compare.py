@@ -8,9 +8,15 @@ HELP = "analytic and simulated rim forces side by side (CSV + PNG)"
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--speed", type=float, default=None, help="constant speed [m/s] (default: params)")
+    p.add_argument(
+        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
+    )
     p.add_argument("--torques", choices=("optimal", "tangential"), default="optimal")
-    p.add_argument("--out", default="results/compare_v1.0.csv", help="CSV; the plot goes beside it (.png, .svg)")
+    p.add_argument(
+        "--out",
+        default="results/compare_v1.0.csv",
+        help="CSV; the plot goes beside it (.png, .svg)",
+    )
     p.add_argument("--png", default=None, help="plot path (default: the CSV's with .png)")
 
 

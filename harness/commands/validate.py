@@ -13,8 +13,14 @@ HELP = "MuJoCo forward-simulation checks of the analytic results (exit 1 on a fa
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--speeds", type=speeds_arg, default=[0.5, 1.0, 1.5, 2.0], help="m/s, comma-separated")
-    p.add_argument("--json", default="results/validation.json", help="JSON report (a .md table is written beside it)")
+    p.add_argument(
+        "--speeds", type=speeds_arg, default=[0.5, 1.0, 1.5, 2.0], help="m/s, comma-separated"
+    )
+    p.add_argument(
+        "--json",
+        default="results/validation.json",
+        help="JSON report (a .md table is written beside it)",
+    )
     p.add_argument(
         "--no-profile",
         action="store_true",
@@ -50,7 +56,10 @@ def run(args: argparse.Namespace) -> int:
     width = max(len(c.name) for c in checks)
     print(f"{'check':{width}s}  {'value':>11s}  {'tolerance':>9s}  unit           pass")
     for c in checks:
-        print(f"{c.name:{width}s}  {c.value:11.3e}  {c.tolerance:9.1e}  {c.unit:13s}  {'yes' if c.passed else 'NO'}")
+        print(
+            f"{c.name:{width}s}  {c.value:11.3e}  {c.tolerance:9.1e}  {c.unit:13s}  "
+            f"{'yes' if c.passed else 'NO'}"
+        )
     write_reports(checks, args.json)
     failed = [c.name for c in checks if not c.passed]
     print(f"{len(checks) - len(failed)} passed, {len(failed)} failed; wrote {args.json}")

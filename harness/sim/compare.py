@@ -36,7 +36,9 @@ def compare_table(rep: PushReplay) -> Array:
     )  # fmt: skip
 
 
-def write_compare(rep: PushReplay, csv_path: str | Path, png_path: str | Path | None = None) -> tuple[Path, Path]:
+def write_compare(
+    rep: PushReplay, csv_path: str | Path, png_path: str | Path | None = None
+) -> tuple[Path, Path]:
     """Write the CSV and a PNG (and SVG) plot of analytic against simulated forces."""
     table = compare_table(rep)
     csv_path = write_csv(csv_path, COMPARE_COLUMNS, table)
@@ -55,8 +57,17 @@ def plot_compare(table: Array, speed: float, png_path: Path) -> None:
     fig, ax = plt.subplots(figsize=(8, 5.4), dpi=160)
     colors = {"Fx": "tab:blue", "Fy": "tab:orange", "Ft": "tab:green", "Fr": "tab:red"}
     for j, name in enumerate(("Fx", "Fy", "Ft", "Fr")):
-        ax.plot(phi, table[:, 2 + 2 * j], color=colors[name], lw=3.5, alpha=0.35, label=f"{name} analytic")
-        ax.plot(phi, table[:, 3 + 2 * j], color=colors[name], lw=1.2, ls="--", label=f"{name} MuJoCo")
+        ax.plot(
+            phi,
+            table[:, 2 + 2 * j],
+            color=colors[name],
+            lw=3.5,
+            alpha=0.35,
+            label=f"{name} analytic",
+        )
+        ax.plot(
+            phi, table[:, 3 + 2 * j], color=colors[name], lw=1.2, ls="--", label=f"{name} MuJoCo"
+        )
     ax.set_xlabel("wheel angle φ [deg]")
     ax.set_ylabel("force of the hands on the pushrims [N]")
     ax.set_title(f"Analytic inverse dynamics vs MuJoCo replay, v = {speed:g} m/s")

@@ -30,9 +30,7 @@ def reduction(m: mujoco.MjModel, p: Params) -> Array:
     return T
 
 
-def reduced_dynamics(
-    m: mujoco.MjModel, p: Params, q: Array, qd: Array
-) -> tuple[Array, Array]:
+def reduced_dynamics(m: mujoco.MjModel, p: Params, q: Array, qd: Array) -> tuple[Array, Array]:
     """(M_red (N, 3, 3), bias_red (N, 3)) from ``mj_fullM`` and ``qfrc_bias`` at states
     q, q̇ (N, 3) in the paper's coordinates."""
     T = reduction(m, p)

@@ -51,7 +51,9 @@ def rig_model(p: Params, timestep: float | None = None) -> mujoco.MjModel:
     fly.mass = FLYWHEEL_MASS
     fly.inertia = [1.0, 1.0, 1.0]
     fly.explicitinertial = True
-    drive = spec.add_equality(name="drive", type=mujoco.mjtEq.mjEQ_JOINT, name1="x", name2="flywheel")
+    drive = spec.add_equality(
+        name="drive", type=mujoco.mjtEq.mjEQ_JOINT, name1="x", name2="flywheel"
+    )
     rolling = spec.equality("rolling")
     drive.solref = rolling.solref
     drive.solimp = rolling.solimp
@@ -100,7 +102,9 @@ def inertial(rep: PushReplay, m: mujoco.MjModel | None = None) -> Contribution:
     return Contribution(F, Fext)
 
 
-def quasi_static(rep: PushReplay, gravity: bool, torques: bool, m: mujoco.MjModel | None = None) -> Contribution:
+def quasi_static(
+    rep: PushReplay, gravity: bool, torques: bool, m: mujoco.MjModel | None = None
+) -> Contribution:
     """Eqs. 9 (gravity, no torques) and 7 (no gravity, torques): each simulated posture at
     rest, the flywheel holding x."""
     p = rep.analytic.params
@@ -125,7 +129,9 @@ def simulated_contributions(rep: PushReplay) -> dict[str, Contribution]:
     """The active, inertial and gravitational rim forces of a replayed push, simulated."""
     p = rep.analytic.params
     return {
-        "active": quasi_static(rep, gravity=False, torques=True, m=rig_model(p, rep.trajectory.model.opt.timestep)),
+        "active": quasi_static(
+            rep, gravity=False, torques=True, m=rig_model(p, rep.trajectory.model.opt.timestep)
+        ),
         "inertial": inertial(rep),
         "gravity": quasi_static(rep, gravity=True, torques=False),
     }

@@ -144,7 +144,9 @@ def apply_params(spec: mujoco.MjSpec, p: Params) -> mujoco.MjSpec:
     return spec
 
 
-def build(p: Params | None = None, path: str | Path = SCENE_XML, timestep: float | None = None) -> mujoco.MjModel:
+def build(
+    p: Params | None = None, path: str | Path = SCENE_XML, timestep: float | None = None
+) -> mujoco.MjModel:
     """Compile the model for parameter set ``p`` (Table 1 if None)."""
     spec = apply_params(load_spec(path), p or Params())
     if timestep is not None:

@@ -83,7 +83,9 @@ def phi_f_time(rep: PushReplay) -> float:
     return float(tr.t[i - 1] + f * (tr.t[i] - tr.t[i - 1]))
 
 
-def replay_checks(rep: PushReplay, tag: str, speed: Callable[[Array], Array] | None = None) -> list[Check]:
+def replay_checks(
+    rep: PushReplay, tag: str, speed: Callable[[Array], Array] | None = None
+) -> list[Check]:
     """Speed held, φf time, rim forces and gap for one replay."""
     tr = rep.trajectory
     h = tr.model.opt.timestep
@@ -133,7 +135,9 @@ def tangential_checks(p: Params, tag: str) -> list[Check]:
     peak = peak_force(rep)
     return [
         Check.of(f"tangential_speed_held_{tag}", np.abs(tr.xd - p.speed).max(), TOL_SPEED, "m/s"),
-        Check.of(f"tangential_radial_force_{tag}", np.abs(Fr).max() / peak, TOL_RADIAL_TAN, "of peak"),
+        Check.of(
+            f"tangential_radial_force_{tag}", np.abs(Fr).max() / peak, TOL_RADIAL_TAN, "of peak"
+        ),
     ]
 
 
@@ -161,7 +165,12 @@ def profile_checks(p: Params, profile: MotionProfile, tag: str = "profile") -> l
     mean_speed = float(np.mean(xd_target))
     rms, mx = force_errors(rep)
     return [
-        Check.of(f"speed_error_{tag}", np.abs(tr.xd - xd_target).max() / mean_speed, TOL_PROFILE_SPEED, "of mean speed"),
+        Check.of(
+            f"speed_error_{tag}",
+            np.abs(tr.xd - xd_target).max() / mean_speed,
+            TOL_PROFILE_SPEED,
+            "of mean speed",
+        ),
         Check.of(f"phi_f_time_{tag}", abs(phi_f_time(rep) - rep.t_end), tr.model.opt.timestep, "s"),
         Check.of(f"rim_force_rms_{tag}", rms, TOL_FORCE_RMS, "of peak"),
         Check.of(f"rim_force_max_{tag}", mx, TOL_FORCE_MAX, "of peak"),
@@ -198,7 +207,9 @@ def validate(
     return checks
 
 
-def write_reports(checks: list[Check], json_path: str | Path, md_path: str | Path | None = None) -> None:
+def write_reports(
+    checks: list[Check], json_path: str | Path, md_path: str | Path | None = None
+) -> None:
     """JSON ``{"checks": [{"name", "value", "tolerance", "passed", "unit"}, ...]}`` and a
     Markdown table."""
     json_path = Path(json_path)
@@ -212,6 +223,7 @@ def markdown_table(checks: list[Check]) -> str:
     lines = ["| check | value | tolerance | unit | pass |", "|---|---:|---:|---|---|"]
     for c in checks:
         lines.append(
-            f"| {c.name} | {c.value:.3e} | {c.tolerance:.1e} | {c.unit} | {'yes' if c.passed else 'NO'} |"
+            f"| {c.name} | {c.value:.3e} | {c.tolerance:.1e} | {c.unit} | "
+            f"{'yes' if c.passed else 'NO'} |"
         )
     return "\n".join(lines) + "\n"
