@@ -1,8 +1,8 @@
 """Command-line interface: a thin layer over the Python API.
 
 Each command lives in ``harness.commands.<name>`` with ``HELP`` (one line),
-``configure(parser)`` and ``run(args) -> int``; its heavy imports happen inside ``run`` (so that ``render`` can choose the OpenGL
-backend before MuJoCo is imported).
+``configure(parser)`` and ``run(args) -> int``; its heavy imports happen inside ``run``
+(so that ``render`` can choose the OpenGL backend before MuJoCo is imported).
 """
 
 from __future__ import annotations
@@ -16,7 +16,17 @@ from collections.abc import Sequence
 from harness.params import ParameterError, Params
 
 #: Order in ``--help``; any other module in harness.commands is listed after these.
-ORDER = ("analyze", "sweep", "validate", "compare", "render", "measured", "reproduce", "bench", "params")
+ORDER = (
+    "analyze",
+    "sweep",
+    "validate",
+    "compare",
+    "render",
+    "measured",
+    "reproduce",
+    "bench",
+    "params",
+)
 
 
 def commands() -> list[str]:
@@ -35,7 +45,8 @@ def load_params(path: str | None) -> Params:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m harness",
-        description="Pushrim forces in wheelchair propulsion: analytic framework checked by MuJoCo.",
+        description="Pushrim forces in wheelchair propulsion: the analytic framework, "
+        "checked by MuJoCo.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in commands():

@@ -158,7 +158,9 @@ class Params:
     def from_dict(cls, data: dict[str, Any], source: str = "parameters") -> Params:
         """Build from a mapping; missing keys take Table 1 defaults, unknown keys are errors."""
         if not isinstance(data, dict):
-            raise ParameterError(f"{source}: expected a table of parameters, got {type(data).__name__}")
+            raise ParameterError(
+                f"{source}: expected a table of parameters, got {type(data).__name__}"
+            )
         unknown = sorted(set(data) - set(field_names()))
         if unknown:
             raise ParameterError(
@@ -180,7 +182,8 @@ class Params:
                 data = json.loads(text)
             else:
                 raise ParameterError(
-                    f"parameter file {str(path)!r}: suffix {path.suffix!r} is neither .toml nor .json"
+                    f"parameter file {str(path)!r}: suffix {path.suffix!r} is neither "
+                    ".toml nor .json"
                 )
         except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
             raise ParameterError(f"parameter file {str(path)!r} is malformed: {exc}") from exc

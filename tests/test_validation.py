@@ -81,7 +81,8 @@ def test_force_read_at_the_logged_state_not_the_last_stage() -> None:
     assert mx < 5e-3
 
 
-def test_faults_stop_the_run_naming_time_and_check() -> None:
+def test_faults_stop_the_run_naming_time_and_check(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs the blow-up to MUJOCO_LOG.TXT in the cwd
     m = sim_model.build()
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass, fields
+from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +16,7 @@ from harness.analytic.decomposition import decompose
 from harness.analytic.dynamics import (
     Solution,
     equation_terms,
+    model_terms,
     solve_closed_form,
     solve_osqp,
     solve_tangential,
@@ -118,15 +120,17 @@ Solver = Literal["closed_form", "osqp"]
 
 def analyze_kinematics(kin: Kinematics, p: Params, solver: Solver = "closed_form") -> Analysis:
     """Inverse dynamics, the F_r = 0 case and the decomposition on given kinematics."""
-    A, b = equation_terms(kin, p)
+    terms = model_terms(kin, p)
+    A, b = equation_terms(kin, p, terms)
     if solver not in ("closed_form", "osqp"):
         raise ValueError(f"solver = {solver!r}: expected 'closed_form' or 'osqp'")
     sol: Solution = solve_closed_form(A, b) if solver == "closed_form" else solve_osqp(A, b)
     phi = model.wheel_angle(kin.x, p)
     tan = solve_tangential(A, b, phi)
-    parts = decompose(kin, sol.tau, p)
+    parts = decompose(kin, sol.tau, p, terms)
     Fx, Fy = sol.F[:, 0], sol.F[:, 1]
-    Ft, Fr = model.radial_tangential(Fx, Fy, kin.x, p)
+    sin_phi, cos_phi = np.sin(phi), np.cos(phi)
+    Ft, Fr = model.rim_components(Fx, Fy, sin_phi, cos_phi)
     cols: dict[str, Array] = {
         "phi_deg": np.degrees(phi),
         "t_s": kin.t,
@@ -146,7 +150,7 @@ def analyze_kinematics(kin: Kinematics, p: Params, solver: Solver = "closed_form
         "tau_e_tan_Nm": tan.tau[:, 1],
     }
     for name, part in parts.items():
-        ft, fr = model.radial_tangential(part.F[:, 0], part.F[:, 1], kin.x, p)
+        ft, fr = model.rim_components(part.F[:, 0], part.F[:, 1], sin_phi, cos_phi)
         cols[f"Fr_{name}_N"] = fr
         cols[f"Ft_{name}_N"] = ft
         cols[f"Fext_{name}_N"] = part.F_ext

@@ -1,6 +1,7 @@
 """Active, inertial and gravitational pushrim forces (Eqs. 7–11).
 
-Each part solves [G Q] [F_part, F_ext,part] = rhs_part, a 3×3 system per sample:
+Each part solves [G Q] [F_part, F_ext,part] = rhs_part, a 3×3 system per sample
+(solved by elimination, since Q = [1, 0, 0]):
 
 * active (Eq. 7):        rhs = −H τ
 * inertial (Eq. 8):      rhs = M q̈ + k
@@ -17,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from harness.analytic import model
-from harness.analytic.dynamics import inertial_terms
+from harness.analytic.dynamics import Terms, model_terms
 from harness.analytic.kinematics import Kinematics
 from harness.params import Params
 
@@ -34,15 +35,27 @@ class Contribution:
     F_ext: Array
 
 
-def decompose(kin: Kinematics, tau: Array, p: Params) -> dict[str, Contribution]:
-    """The three contributions for joint moments τ (N, 2) [N·m] on kinematics ``kin``."""
-    G = model.rim_force_map(kin.x, kin.beta, kin.alpha, p)
-    GQ = np.concatenate([G, np.broadcast_to(model.Q[:, None], G.shape[:-1] + (1,))], axis=-1)
+def decompose(
+    kin: Kinematics, tau: Array, p: Params, terms: Terms | None = None
+) -> dict[str, Contribution]:
+    """The three contributions for joint moments τ (N, 2) [N·m] on kinematics ``kin``
+    (``terms``: the Table 2 terms if already evaluated)."""
+    t = terms or model_terms(kin, p)
+    G = t.G
     rhs = {
-        "active": -np.einsum("ij,nj->ni", model.H, tau),
-        "inertial": inertial_terms(kin, p),
-        "gravity": -model.gravity(kin.beta, kin.alpha, p),
+        "active": -tau @ model.H.T,
+        "inertial": t.inertial,
+        "gravity": -t.gravity,
     }
-    stacked = np.stack([rhs[k] for k in PARTS], axis=-1)  # (N, 3, 3 parts)
-    sol = np.linalg.solve(GQ, stacked)
-    return {k: Contribution(F=sol[:, :2, i], F_ext=sol[:, 2, i]) for i, k in enumerate(PARTS)}
+    # Q = [1, 0, 0]: the β and α rows give F (a 2×2 system, det = A·B·sin(α − β)), the x row
+    # then gives F_ext = rhs_x − G_x·F.
+    g = G[:, 1:, :]
+    det = g[:, 0, 0] * g[:, 1, 1] - g[:, 0, 1] * g[:, 1, 0]
+    out = {}
+    for k in PARTS:
+        r = rhs[k]
+        Fx = (g[:, 1, 1] * r[:, 1] - g[:, 0, 1] * r[:, 2]) / det
+        Fy = (g[:, 0, 0] * r[:, 2] - g[:, 1, 0] * r[:, 1]) / det
+        F_ext = r[:, 0] - G[:, 0, 0] * Fx - G[:, 0, 1] * Fy
+        out[k] = Contribution(F=np.stack([Fx, Fy], axis=-1), F_ext=F_ext)
+    return out

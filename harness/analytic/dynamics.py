@@ -3,8 +3,8 @@
 Eq. 5, [G H] z = M q̈ + k − k_G − Q F_roll with z = [Fx, Fy, τs, τe], has three equations for
 four unknowns. The optimum minimises J = τs² + τe² (Eq. 6). Two solvers are exposed:
 
-* :func:`solve_closed_form`: the KKT system of the equality-constrained QP, solved for all
-  samples at once (a batched 7×7 linear solve);
+* :func:`solve_closed_form`: the least-norm solution in closed form, all samples at once
+  (cross-checked by :func:`solve_kkt`, the QP's KKT system as a batched 7×7 solve);
 * :func:`solve_osqp`: the same QP for all samples as one sparse block-diagonal problem in OSQP.
 
 :func:`solve_tangential` is the F_r = 0 case of Section 2.3: the fourth equation
@@ -40,26 +40,76 @@ class Solution:
         return np.sum(self.tau**2, axis=-1)
 
 
-def equation_terms(kin: Kinematics, p: Params) -> tuple[Array, Array]:
+def equation_terms(kin: Kinematics, p: Params, terms: Terms | None = None) -> tuple[Array, Array]:
     """(A, b) of Eq. 5: A = [G H] (N, 3, 4), b = M q̈ + k − k_G − Q F_roll (N, 3)."""
-    G = model.rim_force_map(kin.x, kin.beta, kin.alpha, p)
-    A = np.concatenate([G, np.broadcast_to(model.H, G.shape[:-2] + (3, 2))], axis=-1)
-    b = inertial_terms(kin, p) - model.gravity(kin.beta, kin.alpha, p) - model.Q * p.F_roll
+    t = terms or model_terms(kin, p)
+    A = np.concatenate([t.G, np.broadcast_to(model.H, t.G.shape[:-2] + (3, 2))], axis=-1)
+    b = t.inertial - t.gravity - model.Q * p.F_roll
     return A, b
+
+
+@dataclass(frozen=True)
+class Terms:
+    """The Table 2 terms on given kinematics: G (N, 3, 2), M q̈ + k (N, 3), k_G (N, 3)."""
+
+    G: Array
+    inertial: Array
+    gravity: Array
+
+
+def model_terms(kin: Kinematics, p: Params) -> Terms:
+    """Evaluate G, M q̈ + k and k_G once, for Eq. 5 and the decomposition alike."""
+    return Terms(
+        G=model.rim_force_map(kin.x, kin.beta, kin.alpha, p),
+        inertial=inertial_terms(kin, p),
+        gravity=model.gravity(kin.beta, kin.alpha, p),
+    )
 
 
 def inertial_terms(kin: Kinematics, p: Params) -> Array:
     """M(q) q̈ + k(q, q̇), shape (N, 3) [N, N·m]."""
     M = model.mass_matrix(kin.beta, kin.alpha, p)
     k = model.coriolis(kin.beta, kin.alpha, kin.betad, kin.alphad, p)
-    return np.einsum("nij,nj->ni", M, kin.qdd) + k
+    return (M @ kin.qdd[..., None])[..., 0] + k
 
 
 _P = np.diag([0.0, 0.0, 1.0, 1.0])  # Hessian of ½·2J over z = [Fx, Fy, τs, τe] (scaled)
 
 
 def solve_closed_form(A: Array, b: Array) -> Solution:
-    """Minimise τs² + τe² subject to A z = b by its KKT system, for every sample at once.
+    """Minimise τs² + τe² subject to A z = b in closed form, for every sample at once.
+
+    With A = [G H]: the left null vector y = g_x × g_y of G (the cross product of its two
+    columns) removes F from Eq. 5, leaving the single equation wᵀτ = c with w = Hᵀy and
+    c = yᵀb. The least-norm τ is w·c/|w|², and F then solves the consistent system
+    G F = b − Hτ (normal equations, a 2×2 inverse). Requires G of full rank (the arm not
+    straight) and w ≠ 0. Same minimiser as the KKT system (:func:`solve_kkt`).
+    """
+    G = A[..., :2]
+    Hm = A[..., 2:]
+    y = np.cross(G[..., 0], G[..., 1])
+    w = np.einsum("nij,ni->nj", Hm, y)
+    c = np.einsum("ni,ni->n", y, b)
+    tau = w * (c / np.einsum("nj,nj->n", w, w))[:, None]
+    r = b - np.einsum("nij,nj->ni", Hm, tau)
+    GtG = np.einsum("nki,nkj->nij", G, G)
+    Gtr = np.einsum("nki,nk->ni", G, r)
+    det = GtG[:, 0, 0] * GtG[:, 1, 1] - GtG[:, 0, 1] * GtG[:, 1, 0]
+    F = (
+        np.stack(
+            [
+                GtG[:, 1, 1] * Gtr[:, 0] - GtG[:, 0, 1] * Gtr[:, 1],
+                GtG[:, 0, 0] * Gtr[:, 1] - GtG[:, 1, 0] * Gtr[:, 0],
+            ],
+            axis=-1,
+        )
+        / det[:, None]
+    )
+    return Solution(F=F, tau=tau)
+
+
+def solve_kkt(A: Array, b: Array) -> Solution:
+    """The same QP through its KKT system, a batched 7×7 linear solve (a cross-check).
 
     [[P, Aᵀ], [A, 0]] [z, λ] = [0, b] with P = diag(0, 0, 1, 1); nonsingular when A has full
     row rank and P is positive definite on A's null space (the arm not straight).
@@ -112,7 +162,7 @@ def solve_osqp(A: Array, b: Array, eps: float = 1e-6, max_iter: int = 20000) -> 
         polishing=True,
         verbose=False,
     )
-    res = solver.solve()
+    res = solver.solve(raise_error=False)  # the status is checked below
     status = str(res.info.status)
     if status != "solved" or res.info.status_polish != 1:
         raise RuntimeError(
@@ -124,13 +174,17 @@ def solve_osqp(A: Array, b: Array, eps: float = 1e-6, max_iter: int = 20000) -> 
 
 
 def solve_tangential(A: Array, b: Array, phi: Array) -> Solution:
-    """The F_r = 0 solution (end of Section 2.3): Eq. 5 plus Fx cos φ − Fy sin φ = 0."""
-    n = A.shape[0]
-    K = np.zeros((n, 4, 4))
-    K[:, :3, :] = A
-    K[:, 3, 0] = np.cos(phi)
-    K[:, 3, 1] = -np.sin(phi)
-    rhs = np.zeros((n, 4))
-    rhs[:, :3] = b
-    z = np.linalg.solve(K, rhs[..., None])[..., 0]
-    return Solution(F=z[:, :2], tau=z[:, 2:])
+    """The F_r = 0 solution (end of Section 2.3): Eq. 5 plus Fx cos φ − Fy sin φ = 0.
+
+    F = F_t·(sin φ, cos φ), so Eq. 5 becomes the square system [G·t̂, H] [F_t, τs, τe] = b,
+    solved per sample by Cramer's rule.
+    """
+    t_hat = np.stack([np.sin(phi), np.cos(phi)], axis=-1)
+    c0 = (A[..., :2] @ t_hat[..., None])[..., 0]
+    c1 = A[..., 2]
+    c2 = A[..., 3]
+    det = np.einsum("ni,ni->n", c0, np.cross(c1, c2))
+    Ft = np.einsum("ni,ni->n", b, np.cross(c1, c2)) / det
+    tau_s = np.einsum("ni,ni->n", c0, np.cross(b, c2)) / det
+    tau_e = np.einsum("ni,ni->n", c0, np.cross(c1, b)) / det
+    return Solution(F=Ft[:, None] * t_hat, tau=np.stack([tau_s, tau_e], axis=-1))

@@ -122,16 +122,23 @@ def inverse_kinematics(
     t, x, xd, xdd = (np.atleast_1d(np.asarray(u, dtype=float)) for u in (t, x, xd, xdd))
     beta, alpha = arm_angles(x, p)
     cq = model.constraint_jacobian(x, beta, alpha, p)
-    C = cq[:, :, 1:]  # ∂c/∂(β, α), (N, 2, 2), invertible when sin(α − β) ≠ 0
+    C = cq[:, :, 1:]  # ∂c/∂(β, α), (N, 2, 2), det = −A·B·sin(α − β) ≠ 0 off the straight arm
     # Eq. 3: C [β̇, α̇] = −c_x ẋ
-    rates = np.linalg.solve(C, (-cq[:, :, 0] * xd[:, None])[..., None])[..., 0]
-    betad, alphad = rates[:, 0], rates[:, 1]
+    betad, alphad = _solve2(C, -cq[:, :, 0] * xd[:, None])
     cqd = model.constraint_jacobian_rate(x, beta, alpha, xd, betad, alphad, p)
     qd = np.stack([xd, betad, alphad], axis=-1)
     # Eq. 4: C [β̈, α̈] = −c_x ẍ − ċ_q q̇
     rhs = -cq[:, :, 0] * xdd[:, None] - np.einsum("nij,nj->ni", cqd, qd)
-    acc = np.linalg.solve(C, rhs[..., None])[..., 0]
-    return Kinematics(t, x, xd, xdd, beta, alpha, betad, alphad, acc[:, 0], acc[:, 1])
+    betadd, alphadd = _solve2(C, rhs)
+    return Kinematics(t, x, xd, xdd, beta, alpha, betad, alphad, betadd, alphadd)
+
+
+def _solve2(C: Array, r: Array) -> tuple[Array, Array]:
+    """Solve the 2×2 systems C u = r (N, 2, 2), (N, 2) by Cramer's rule."""
+    det = C[:, 0, 0] * C[:, 1, 1] - C[:, 0, 1] * C[:, 1, 0]
+    u0 = (C[:, 1, 1] * r[:, 0] - C[:, 0, 1] * r[:, 1]) / det
+    u1 = (C[:, 0, 0] * r[:, 1] - C[:, 1, 0] * r[:, 0]) / det
+    return u0, u1
 
 
 def kinematics_from_profile(t: ArrayLike, profile: MotionProfile, p: Params) -> Kinematics:

@@ -98,7 +98,9 @@ def mass_matrix(beta: ArrayLike, alpha: ArrayLike, p: Params) -> Array:
     return out
 
 
-def coriolis(beta: ArrayLike, alpha: ArrayLike, betad: ArrayLike, alphad: ArrayLike, p: Params) -> Array:
+def coriolis(
+    beta: ArrayLike, alpha: ArrayLike, betad: ArrayLike, alphad: ArrayLike, p: Params
+) -> Array:
     """k(q, q̇): generalised Coriolis and centrifugal forces, shape (N, 3) [N, N·m] (Table 2)."""
     beta, alpha, betad, alphad = np.broadcast_arrays(
         *(np.asarray(u, dtype=float) for u in (beta, alpha, betad, alphad))
@@ -164,11 +166,16 @@ def radial_tangential(Fx: ArrayLike, Fy: ArrayLike, x: ArrayLike, p: Params) -> 
     F_t is positive when it propels the chair forward, F_r positive towards the axle.
     """
     phi = wheel_angle(x, p)
+    return rim_components(Fx, Fy, np.sin(phi), np.cos(phi))
+
+
+def rim_components(
+    Fx: ArrayLike, Fy: ArrayLike, sin_phi: ArrayLike, cos_phi: ArrayLike
+) -> tuple[Array, Array]:
+    """(F_t, F_r) [N] from (Fx, Fy) and sin φ, cos φ of the contact point (as above)."""
     Fx = np.asarray(Fx, dtype=float)
     Fy = np.asarray(Fy, dtype=float)
-    Ft = Fx * np.sin(phi) + Fy * np.cos(phi)
-    Fr = Fx * np.cos(phi) - Fy * np.sin(phi)
-    return Ft, Fr
+    return Fx * sin_phi + Fy * cos_phi, Fx * cos_phi - Fy * sin_phi
 
 
 def rim_point(x: ArrayLike, p: Params) -> Array:

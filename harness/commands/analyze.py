@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 HELP = "analytic inverse dynamics and decomposition over one push (CSV)"
-import sys
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--speed", type=float, default=None, help="constant speed [m/s] (default: params)")
-    p.add_argument("--samples", type=int, default=161, help="wheel angles from phi0 to phi_f inclusive")
+    p.add_argument(
+        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
+    )
+    p.add_argument(
+        "--samples", type=int, default=161, help="wheel angles from phi0 to phi_f inclusive"
+    )
     p.add_argument(
         "--profile",
         metavar="FILE.csv",
@@ -23,6 +27,7 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from harness.analytic import ReachError, analyze, summarize
+    from harness.analytic.profiles import ProfileError
     from harness.cli import load_params
 
     p = load_params(args.params)
@@ -38,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
             result = analyze(p, profile=profile, times=times, solver=args.solver)
         else:
             result = analyze(p, samples=args.samples, solver=args.solver)
-    except ReachError as exc:
+    except (ReachError, ProfileError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     result.to_csv(args.out)

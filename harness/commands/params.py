@@ -22,5 +22,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.out}")
         return 0
     for f in fields(p):
-        print(f"{f.name:10s} = {getattr(p, f.name)!r:>10} [{f.metadata['unit']}]  {f.metadata['doc']}")
+        print(
+            f"{f.name:10s} = {getattr(p, f.name)!r:>10} [{f.metadata['unit']}]  {f.metadata['doc']}"
+        )
     return 0

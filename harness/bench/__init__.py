@@ -1,0 +1,82 @@
+"""Benchmarks (``python -m harness bench``), one module per section.
+
+A benchmark module in this package defines ``run(quick: bool) -> list[dict]``: each dict is
+one row of its section's table (keys are the column names, values numbers, strings or
+booleans), and an optional ``TITLE`` (one line; the module docstring's first line otherwise).
+``quick=True`` asks for a shorter run (fewer repeats, fewer samples where that is possible).
+Modules are discovered by name; heavy imports belong inside ``run``. Speed is measured here,
+never asserted in tests.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import time
+from collections.abc import Callable
+from types import ModuleType
+from typing import Any
+
+
+def discover() -> list[str]:
+    """Names of the modules in ``harness.bench`` (not starting with ``_``), sorted."""
+    import harness.bench as pkg
+
+    return sorted(m.name for m in pkgutil.iter_modules(pkg.__path__) if not m.name.startswith("_"))
+
+
+def load(name: str) -> ModuleType:
+    """Import ``harness.bench.<name>``."""
+    return importlib.import_module(f"harness.bench.{name}")
+
+
+def title(module: ModuleType) -> str:
+    """The section title: ``TITLE`` or the first line of the module docstring."""
+    text = getattr(module, "TITLE", None) or (module.__doc__ or module.__name__).strip()
+    return text.splitlines()[0]
+
+
+def best_time(fn: Callable[[], Any], repeats: int, warmup: int = 1) -> float:
+    """Best wall time [s] of ``repeats`` calls of ``fn`` (``time.perf_counter``), after
+    ``warmup`` untimed calls."""
+    for _ in range(warmup):
+        fn()
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "yes" if value else "NO"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def format_table(rows: list[dict[str, Any]]) -> str:
+    """A plain-text table; the columns are the rows' keys in order of first appearance."""
+    columns: list[str] = []
+    for row in rows:
+        columns += [k for k in row if k not in columns]
+    cells = [[_cell(row.get(c)) for c in columns] for row in rows]
+    widths = [max([len(c)] + [len(r[i]) for r in cells]) for i, c in enumerate(columns)]
+    numeric = [
+        all(isinstance(row.get(c), (int, float)) or row.get(c) is None for row in rows)
+        for c in columns
+    ]
+
+    def line(values: list[str]) -> str:
+        return "  ".join(
+            v.rjust(w) if num else v.ljust(w)
+            for v, w, num in zip(values, widths, numeric, strict=True)
+        ).rstrip()
+
+    out = [line(columns), line(["-" * w for w in widths])]
+    out += [line(r) for r in cells]
+    return "\n".join(out)

@@ -1,0 +1,92 @@
+"""``python -m harness bench``: run the benchmarks in ``harness/bench/`` and print a table per
+section (times, ratios and the targets beside them).
+
+Every module in ``harness.bench`` that defines ``run(quick: bool) -> list[dict]`` is a section,
+named after the module (``analytic``, ...). ``--params FILE`` is passed to sections whose
+``run`` takes a ``params`` argument; the others are told so. A section that raises is reported
+and the command exits 1 after running the rest. Speed is measured here, never in tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+HELP = "benchmarks of the pipeline (times, ratios, targets); --only NAME, --json FILE"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--only",
+        metavar="NAME",
+        action="append",
+        default=None,
+        help="run only this section (a module of harness/bench, e.g. analytic); repeatable",
+    )
+    p.add_argument("--json", metavar="FILE", default=None, help="also write all rows as JSON")
+    p.add_argument("--quick", action="store_true", help="fewer repeats and samples (smoke run)")
+
+
+def run(args: argparse.Namespace) -> int:
+    import inspect
+    import json
+    import os
+    import platform
+    import sys
+    import traceback
+    from pathlib import Path
+
+    from harness import bench
+    from harness.cli import load_params
+
+    found = bench.discover()
+    names = args.only or found
+    unknown = [n for n in names if n not in found]
+    if unknown:
+        print(f"error: unknown benchmark section(s) {unknown}; known: {found}", file=sys.stderr)
+        return 2
+    params = load_params(args.params) if args.params else None
+
+    machine = {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "processor": platform.processor(),
+        "cpus": os.cpu_count(),
+        "platform": platform.platform(),
+    }
+    print(f"# harness bench ({'quick' if args.quick else 'full'}): " + ", ".join(
+        f"{k} {v}" for k, v in machine.items() if v))  # fmt: skip
+    report: dict = {"machine": machine, "quick": args.quick, "sections": {}}
+    status = 0
+    for name in names:
+        module = bench.load(name)
+        fn = getattr(module, "run", None)
+        if not callable(fn):
+            print(f"\n## {name}: skipped, harness.bench.{name} defines no run(quick)")
+            report["sections"][name] = {"skipped": "no run(quick)"}
+            continue
+        print(f"\n## {name}: {bench.title(module)}")
+        kwargs = {}
+        if params is not None:
+            if "params" in inspect.signature(fn).parameters:
+                kwargs["params"] = params
+            else:
+                print(f"(section {name!r} does not take --params; it used its own parameters)")
+        try:
+            rows = fn(args.quick, **kwargs)
+        except Exception as exc:  # report, run the other sections, exit 1
+            traceback.print_exc()
+            print(f"section {name!r} failed: {type(exc).__name__}: {exc}")
+            report["sections"][name] = {"error": f"{type(exc).__name__}: {exc}"}
+            status = 1
+            continue
+        print(bench.format_table(rows))
+        missed = [r.get("case", "?") for r in rows if r.get("met") is False]
+        if missed:
+            print(f"target missed: {', '.join(map(str, missed))}")
+        report["sections"][name] = {"title": bench.title(module), "rows": rows}
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(report, indent=2) + "\n")
+        print(f"\nwrote {path}")
+    return status
