@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from harness.analytic.analysis import analyze
+from harness.analytic.profiles import example_profile
 from harness.params import Params
 from harness.sim import model as sim_model
 from harness.sim.replay import SimulationError, check_step, replay, set_start, simulate, stage_times
@@ -24,7 +25,7 @@ from harness.sim.validate import (
 
 @pytest.fixture(scope="module")
 def checks_1ms():
-    return validate(Params(), speeds=[1.0])
+    return validate(Params(), speeds=[1.0], profile=example_profile(Params()))
 
 
 def test_every_check_passes_at_1ms(checks_1ms) -> None:
@@ -35,7 +36,8 @@ def test_every_check_passes_at_1ms(checks_1ms) -> None:
         assert f"decomposition_{part}_v1" in names
     for name in ("speed_held_v1", "phi_f_time_v1", "rim_force_rms_v1", "rim_force_max_v1",
                  "hand_rim_gap_v1", "mass_matrix_vs_table2", "bias_vs_table2",
-                 "tangential_speed_held_v1", "tangential_radial_force_v1"):  # fmt: skip
+                 "tangential_speed_held_v1", "tangential_radial_force_v1",
+                 "speed_error_profile", "rim_force_max_profile"):  # fmt: skip
         assert name in names
 
 

@@ -1,0 +1,57 @@
+"""Figure: measured against modelled tangential rim force for the steady pushes."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from harness.measured.analysis import SIDES, MeasuredResult
+
+
+def plot_tangential_force(res: MeasuredResult, path: str | Path) -> Path | None:
+    """One panel per steady push: F_t measured (2·Mz/R1) and modelled, both sides [N].
+
+    Returns the path, or None when no steady push was analysed (nothing to plot).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pushes = [r for r in res.steady_pushes if r.analysis is not None]
+    if not pushes:
+        return None
+    ncol = min(5, len(pushes))
+    nrow = math.ceil(len(pushes) / ncol)
+    fig, axes = plt.subplots(
+        nrow, ncol, figsize=(3.2 * ncol, 2.8 * nrow), sharey=True, squeeze=False
+    )
+    for ax in axes.flat[len(pushes) :]:
+        ax.set_visible(False)
+    for ax, r in zip(axes.flat, pushes, strict=False):
+        a = r.analysis
+        assert a is not None
+        ax.plot(r.t_rel, r.Ft_meas, color="k", lw=1.5, label=f"measured ({SIDES} x one wheel)")
+        ax.plot(a.t_s, a.Ft_N, color="tab:red", lw=1.2, label="model")
+        ax.axhline(0, color="0.7", lw=0.5)
+        ax.set_title(
+            f"push {r.number}: {r.contact_deg:.0f} deg, elbow >= "
+            f"{float((a.alpha_deg - a.beta_deg).min()):.0f} deg",
+            fontsize=8,
+        )
+        ax.set_xlabel("time in push [s]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("F_t, both sides [N]", fontsize=8)
+    axes.flat[0].legend(fontsize=7, loc="upper left")
+    fig.suptitle(
+        f"{Path(res.recording.source).name}: tangential rim force, steady pushes "
+        f"(model F_roll = {res.F_roll_N:.1f} N, {res.F_roll_source})",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
