@@ -17,6 +17,7 @@ from harness.sim.replay import SimulationError, check_step, replay, set_start, s
 from harness.sim.validate import (
     TOL_SPEED,
     force_errors,
+    measured_push,
     replay_checks,
     validate,
     write_reports,
@@ -25,7 +26,9 @@ from harness.sim.validate import (
 
 @pytest.fixture(scope="module")
 def checks_1ms():
-    return validate(Params(), speeds=[1.0], profile=example_profile(Params()))
+    return validate(
+        Params(), speeds=[1.0], profile=example_profile(Params()), measured=measured_push()
+    )
 
 
 def test_every_check_passes_at_1ms(checks_1ms) -> None:
@@ -37,7 +40,8 @@ def test_every_check_passes_at_1ms(checks_1ms) -> None:
     for name in ("speed_held_v1", "phi_f_time_v1", "rim_force_rms_v1", "rim_force_max_v1",
                  "hand_rim_gap_v1", "mass_matrix_vs_table2", "bias_vs_table2",
                  "tangential_speed_held_v1", "tangential_radial_force_v1",
-                 "speed_error_profile", "rim_force_max_profile"):  # fmt: skip
+                 "speed_error_profile", "rim_force_max_profile",
+                 "speed_error_measured", "rim_force_max_measured"):  # fmt: skip
         assert name in names
 
 
@@ -60,7 +64,7 @@ def test_wrong_torques_fail_the_speed_check() -> None:
     """5 % too much joint moment accelerates the chair: the speed check can fail."""
     p = Params()
     m = sim_model.build(p)
-    steps, ts = stage_times(p.push_distance / p.speed, m.opt.timestep)
+    steps, m.opt.timestep, ts = stage_times(p.push_distance / p.speed, m.opt.timestep)
     a = analyze(p, times=ts)
     d = mujoco.MjData(m)
     set_start(m, d, a, 0)

@@ -30,8 +30,8 @@ def run(quick: bool = False) -> list[dict]:
     repeats = 2 if quick else 5
     p = Params()
     m = sim_model.build(p)
-    h = m.opt.timestep
-    steps, ts = stage_times(p.push_distance / p.speed, h)
+    steps, h, ts = stage_times(p.push_distance / p.speed, m.opt.timestep)
+    m.opt.timestep = h
     stages = analyze(p, times=ts)
     table = np.column_stack([stages.tau_s_Nm, stages.tau_e_Nm])
     d = mujoco.MjData(m)

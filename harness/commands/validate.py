@@ -26,6 +26,11 @@ def configure(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="skip the variable-speed replay (harness.analytic.profiles.example_profile)",
     )
+    p.add_argument(
+        "--no-measured",
+        action="store_true",
+        help="skip the replay of the first steady push of the shipped SmartWheel recording",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -40,7 +45,13 @@ def run(args: argparse.Namespace) -> int:
         from harness.analytic.profiles import example_profile
 
         profile = example_profile(p)
-    bar = tqdm(total=1 + 3 * len(args.speeds) + (profile is not None), desc="validate", unit="step")
+    measured = None
+    if not args.no_measured:
+        from harness.sim.validate import measured_push
+
+        measured = measured_push(p)
+    steps = 1 + 3 * len(args.speeds) + (profile is not None) + (measured is not None)
+    bar = tqdm(total=steps, desc="validate", unit="step")
 
     started = []
 
@@ -50,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         started.append(text)
         bar.set_postfix_str(text)
 
-    checks = validate(p, args.speeds, profile, progress=progress)
+    checks = validate(p, args.speeds, profile, progress=progress, measured=measured)
     bar.update(1)
     bar.close()
     width = max(len(c.name) for c in checks)

@@ -157,10 +157,14 @@ def check_step(m: mujoco.MjModel, d: mujoco.MjData) -> None:
         )
 
 
-def stage_times(t_end: float, h: float) -> tuple[int, Array]:
-    """Number of steps to reach ``t_end`` and every RK4 stage time, spaced h/2 [s]."""
-    steps = int(math.ceil(t_end / h - 1e-9))
-    return steps, np.arange(2 * steps + 1) * (h / 2)
+def stage_times(t_end: float, h: float) -> tuple[int, float, Array]:
+    """Steps, timestep and RK4 stage times to land exactly on ``t_end`` [s].
+
+    The timestep is the largest ≤ h that divides t_end into whole steps, so the last state is
+    the push end and no stage falls outside the motion profile. Stage times are spaced h/2.
+    """
+    steps = max(1, int(math.ceil(t_end / h - 1e-9)))
+    return steps, t_end / steps, np.linspace(0.0, t_end, 2 * steps + 1)
 
 
 def simulate(
@@ -231,15 +235,16 @@ def replay(
     """Replay τ(t) of the analytic solution over the whole push, from ``push_start``.
 
     ``torques`` selects the optimal (Eq. 6) or the F_r = 0 joint moments. The start state is
-    the keyframe for constant speed, or the analytic state at t = 0 of ``profile``.
+    the keyframe for constant speed, or the analytic state at t = 0 of ``profile``. The
+    model's timestep is shortened (by less than one part in the number of steps) so that the
+    run ends exactly at the push end (see :func:`stage_times`).
     """
     p = p or Params()
     profile = profile or ConstantSpeed(p.speed)
     cols = torque_columns(torques)
     m = m or sim_model.build(p, timestep=timestep)
-    h = m.opt.timestep
     t_end = profile.end_time(p)
-    steps, ts = stage_times(t_end, h)
+    steps, m.opt.timestep, ts = stage_times(t_end, timestep or m.opt.timestep)
     stages = analyze(p, profile=profile, times=ts)
     table = np.column_stack([getattr(stages, cols[0]), getattr(stages, cols[1])])
     d = mujoco.MjData(m)

@@ -72,13 +72,18 @@ def force_errors(rep: PushReplay, F: Array | None = None) -> tuple[float, float]
 
 
 def phi_f_time(rep: PushReplay) -> float:
-    """Simulated time [s] at which the wheel angle crosses φf (linear between steps)."""
+    """Simulated time [s] at which the wheel angle reaches φf: linear between the two steps
+    around the crossing, or from the last state and its wheel speed if the run ends short of
+    φf (the replay ends at the analytic push end)."""
     p = rep.analytic.params
     tr = rep.trajectory
     phi = tr.phi(p)
     i = int(np.searchsorted(phi, p.phi_f))
-    if i == 0 or i >= len(phi):
+    if i == 0:
         return float("inf")
+    if i >= len(phi):
+        omega = tr.qvel[-1, sim_model.joint_qpos(tr.model)["wheel"]]
+        return float(tr.t[-1] + (p.phi_f - phi[-1]) / omega) if omega > 0 else float("inf")
     f = (p.phi_f - phi[i - 1]) / (phi[i] - phi[i - 1])
     return float(tr.t[i - 1] + f * (tr.t[i] - tr.t[i - 1]))
 
@@ -183,9 +188,11 @@ def validate(
     speeds: Iterable[float] = (0.5, 1.0, 1.5, 2.0),
     profile: MotionProfile | None = None,
     progress: Callable[[str], None] | None = None,
+    measured: tuple[Params, MotionProfile] | None = None,
 ) -> list[Check]:
     """Run every check: dynamics vs Table 2, and per speed the replay, the decomposition
-    experiments and the F_r = 0 replay; with ``profile`` also a variable-speed replay."""
+    experiments and the F_r = 0 replay; with ``profile`` also a variable-speed replay, with
+    ``measured`` (the parameters and motion of a measured push) the replay of a real push."""
     p = p or Params()
     say = progress or (lambda _s: None)
     checks: list[Check] = []
@@ -204,7 +211,22 @@ def validate(
     if profile is not None:
         say("variable-speed replay")
         checks += profile_checks(p, profile)
+    if measured is not None:
+        say("measured-push replay")
+        checks += profile_checks(measured[0], measured[1], "measured")
     return checks
+
+
+def measured_push(p: Params | None = None) -> tuple[Params, MotionProfile]:
+    """The first steady push of the shipped SmartWheel recording: its parameters (push arc
+    placed by the measured pipeline's rule) and its measured motion."""
+    from harness.measured.analysis import analyse_recording
+
+    res = analyse_recording(p=p)
+    for r in res.pushes:
+        if r.steady and r.analysed and r.profile is not None and r.params is not None:
+            return r.params, r.profile
+    raise ValueError("the shipped SmartWheel recording has no analysed steady push")
 
 
 def write_reports(
