@@ -12,6 +12,7 @@ from harness.analytic.dynamics import (
     equation_terms,
     inertial_terms,
     solve_closed_form,
+    solve_kkt,
     solve_osqp,
     solve_tangential,
 )
@@ -45,6 +46,16 @@ def test_osqp_agrees_with_closed_form(p: Params, speed: float) -> None:
     for u, w in ((cf.F, qp.F), (cf.tau, qp.tau)):
         scale = np.abs(u).max(axis=1, keepdims=True)
         assert np.all(np.abs(u - w) <= 1e-6 * scale)
+
+
+@pytest.mark.parametrize(("p", "speed"), CASES, ids=IDS)
+def test_closed_form_equals_kkt_system(p: Params, speed: float) -> None:
+    """The null-space elimination and the 7×7 KKT solve give the same minimiser."""
+    _, A, b = _system(p, speed)
+    cf, kkt = solve_closed_form(A, b), solve_kkt(A, b)
+    for u, w in ((cf.F, kkt.F), (cf.tau, kkt.tau)):
+        scale = np.abs(u).max(axis=1, keepdims=True)
+        assert np.all(np.abs(u - w) <= 1e-10 * scale)
 
 
 @pytest.mark.parametrize(("p", "speed"), CASES, ids=IDS)
