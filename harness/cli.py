@@ -68,6 +68,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     module = importlib.import_module(args._module)
     try:
         return int(module.run(args) or 0)
-    except ParameterError as exc:
+    except Exception as exc:
+        # The harness's own errors (bad parameters, unreachable push, malformed MJCF or
+        # profile, a failing simulation, a missing rendering backend) are the user's to fix:
+        # print them plainly. Anything else is a bug and keeps its traceback.
+        if not _is_harness_error(exc):
+            raise
         print(f"error: {exc}", file=sys.stderr)
         return 2
+
+
+def _is_harness_error(exc: BaseException) -> bool:
+    return isinstance(exc, ParameterError) or any(
+        cls.__module__.startswith("harness.") for cls in type(exc).__mro__
+    )

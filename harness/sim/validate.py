@@ -150,7 +150,7 @@ def dynamics_checks(p: Params, samples: int = DYNAMICS_SAMPLES, seed: int = 0) -
     """MuJoCo's mass matrix and bias, reduced to (x, β, α), against M and k − k_G."""
     rng = np.random.default_rng(seed)
     m = sim_model.build(p)
-    x = rng.uniform(0.0, p.push_distance, samples)
+    x = np.sort(rng.uniform(0.0, p.push_distance, samples))
     beta, alpha = arm_angles(x, p)
     qd = rng.normal(size=(samples, 3)) * [1.0, 4.0, 4.0]
     M, bias = reduced_dynamics(m, p, np.column_stack([x, beta, alpha]), qd)
