@@ -9,9 +9,11 @@ import mujoco
 import numpy as np
 import pytest
 
+from harness.analytic.analysis import analyze
 from harness.analytic.kinematics import ReachError
 from harness.params import Params
 from harness.sim import model as sim_model
+from harness.sim.replay import replay
 from harness.sim.validate import TOL_DYNAMICS, dynamics_checks
 
 
@@ -162,5 +164,11 @@ def test_missing_or_malformed_mjcf(tmp_path) -> None:
 
 
 def test_unreachable_parameter_set_gives_the_analytic_error() -> None:
-    with pytest.raises(ReachError, match=r"phi = .* deg.*A \+ B"):
-        sim_model.build(Params(A=0.25, a=0.19, B=0.3))
+    with pytest.raises(ReachError, match=r"phi = 65.000 deg.*A \+ B"):
+        sim_model.build(Params(A=0.2, a=0.15, B=0.2, b=0.12))
+    p = Params(phi_f_deg=170.0)  # reachable at the start, not at the end
+    with pytest.raises(ReachError) as analytic:
+        analyze(p)
+    with pytest.raises(ReachError) as simulated:
+        replay(p)
+    assert "phi = 150.9" in str(simulated.value) and "phi = 150.9" in str(analytic.value)

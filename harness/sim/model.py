@@ -84,7 +84,7 @@ def start_state(p: Params) -> StartState:
     """The ``push_start`` keyframe: analytic kinematics and optimal joint moments at φ0."""
     from harness.analytic import analyze
 
-    r = analyze(p, samples=2)
+    r = analyze(p, times=np.zeros(1))
     k = r.kinematics
     return StartState(
         qpos=np.array([0.0, 0.0, k.beta[0], k.alpha[0] - k.beta[0]]),

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from harness.analytic import model as amodel
+from harness.analytic.analysis import analyze
 from harness.analytic.kinematics import MotionProfile, arm_angles
 from harness.params import Params
 from harness.sim import model as sim_model
@@ -196,6 +197,7 @@ def validate(
     p = p or Params()
     say = progress or (lambda _s: None)
     checks: list[Check] = []
+    analyze(p)  # an unreachable push stops here with the analytic side's ReachError
     say("dynamics vs Table 2")
     checks += dynamics_checks(p)
     for v in speeds:
