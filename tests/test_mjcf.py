@@ -4,6 +4,7 @@ constraints, and its dynamics equal Table 2."""
 from __future__ import annotations
 
 import math
+import re
 
 import mujoco
 import numpy as np
@@ -171,4 +172,7 @@ def test_unreachable_parameter_set_gives_the_analytic_error() -> None:
         analyze(p)
     with pytest.raises(ReachError) as simulated:
         replay(p)
-    assert "phi = 150.9" in str(simulated.value) and "phi = 150.9" in str(analytic.value)
+    # Both name the first unreachable angle of their own sampling, just past the true limit
+    # of 150.73 deg (the simulation samples every RK4 stage, so it lands closer).
+    for err in (analytic.value, simulated.value):
+        assert re.search(r"phi = 150\.(7[3-9]|[89]\d)\d deg", str(err)), err
