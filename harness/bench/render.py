@@ -21,16 +21,18 @@ from harness.render.video import RenderOptions, render_video
 from harness.sim.replay import replay
 
 rep = replay()
-opts = RenderOptions(width={width}, height={height}, fps={fps}, slowmo={slowmo})
+opts = RenderOptions(width={width}, height={height}, fps={fps}, slowmo={slowmo}, shadows={shadows})
 with tempfile.TemporaryDirectory() as tmp:
     res = render_video(rep, os.path.join(tmp, "bench.mp4"), opts)
 print(json.dumps({{"frames": res.n_frames, "gl_s": res.gl_seconds, "total_s": res.total_seconds}}))
 """
 
 
-def measure(backend: str, fps: float, slowmo: float, timeout: float = 600.0) -> dict:
+def measure(
+    backend: str, fps: float, slowmo: float, shadows: bool = True, timeout: float = 600.0
+) -> dict:
     """Render one push with ``backend`` in a subprocess: frames, GL seconds, total seconds."""
-    code = _WORKER.format(width=WIDTH, height=HEIGHT, fps=fps, slowmo=slowmo)
+    code = _WORKER.format(width=WIDTH, height=HEIGHT, fps=fps, slowmo=slowmo, shadows=shadows)
     env = dict(os.environ, MUJOCO_GL=backend)
     proc = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=timeout
@@ -42,9 +44,9 @@ def measure(backend: str, fps: float, slowmo: float, timeout: float = 600.0) -> 
 
 
 def run(quick: bool = False) -> list[dict]:
-    """Frames/s at 640×480 per backend: MuJoCo scene + render + read-back, and end to end
-    (with the text overlay and H.264 encoding). Quick: 26 frames (30 fps, 2× slower); full:
-    the default clip, 205 frames (60 fps, 8× slower)."""
+    """Frames/s at 640×480 per backend: MuJoCo scene + render + read-back, end to end (with
+    the text overlay and H.264 encoding), and without shadows. Quick: 26 frames (30 fps,
+    2× slower); full: the default clip, 205 frames (60 fps, 8× slower)."""
     from harness.render.backend import BACKENDS, DEBIAN_PACKAGES, probe
 
     fps, slowmo = (30.0, 2.0) if quick else (60.0, 8.0)
@@ -55,6 +57,7 @@ def run(quick: bool = False) -> list[dict]:
         if failure is None:
             try:
                 r = measure(name, fps, slowmo)
+                r_flat = measure(name, fps, slowmo, shadows=False)
             except (RuntimeError, subprocess.TimeoutExpired) as exc:
                 failure = str(exc)
         if failure is not None:
@@ -82,6 +85,14 @@ def run(quick: bool = False) -> list[dict]:
                 "value": n / r["total_s"],
                 "unit": "frames/s",
                 "note": f"{n} frames incl. text overlay and H.264 encoding (shadows on)",
+            }
+        )
+        rows.append(
+            {
+                "name": f"{label} without shadows",
+                "value": n / r_flat["gl_s"],
+                "unit": "frames/s",
+                "note": f"{n} frames, --no-shadows (scene + render + read-back)",
             }
         )
     return rows

@@ -1,0 +1,141 @@
+"""``python -m harness render``: offscreen MP4 of the simulated push with rim-force arrows.
+
+The OpenGL backend is chosen (and probed in a subprocess) before MuJoCo is imported: MuJoCo
+reads ``MUJOCO_GL`` once, at import. Writes the video, a frames CSV beside it (the step shown
+and every number drawn in each frame), and optionally a still PNG and a stick-figure strip.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "offscreen MP4 (EGL or OSMesa) of the simulated push with pushrim force arrows"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
+    )
+    p.add_argument(
+        "--torques",
+        choices=("optimal", "tangential"),
+        default="optimal",
+        help="joint moments replayed: optimal (Eq. 6) or the F_r = 0 solution",
+    )
+    p.add_argument(
+        "--backend",
+        choices=("auto", "egl", "osmesa"),
+        default="auto",
+        help="offscreen OpenGL backend; auto tries egl, then osmesa",
+    )
+    p.add_argument("--width", type=int, default=640, help="frame width [px], even")
+    p.add_argument("--height", type=int, default=480, help="frame height [px], even")
+    p.add_argument("--fps", type=float, default=60.0, help="video frame rate [1/s]")
+    p.add_argument(
+        "--slowmo",
+        type=float,
+        default=None,
+        metavar="K",
+        help="play the push K times slower (default: smallest integer K giving >= 3 s)",
+    )
+    p.add_argument("--camera", default="side", help="MJCF camera (side, front_3q)")
+    p.add_argument(
+        "--contributions",
+        action="store_true",
+        help="also draw the simulated active, inertial and gravitational rim forces",
+    )
+    p.add_argument(
+        "--arrow-scale",
+        type=float,
+        default=None,
+        metavar="M_PER_N",
+        help="arrow length per newton [m/N] (default 0.004: 100 N = 0.4 m)",
+    )
+    p.add_argument("--no-shadows", action="store_true", help="render without shadows (faster)")
+    p.add_argument(
+        "--still",
+        type=float,
+        default=None,
+        metavar="PHI_DEG",
+        help="also write a PNG of the instant nearest this wheel angle [deg]",
+    )
+    p.add_argument(
+        "--strip",
+        default=None,
+        metavar="FILE",
+        help="also write a stick-figure strip like the paper's Fig. 2 (.png, .svg, .pdf)",
+    )
+    p.add_argument(
+        "--out", default=None, help="output MP4 (default: results/propulsion_v<speed>.mp4)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from harness.cli import load_params
+    from harness.render.backend import BackendError, use_backend
+    from harness.render.options import ARROW_SCALE, RenderError, RenderOptions
+
+    p = load_params(args.params)
+    if args.speed is not None:
+        p = p.replace(speed=args.speed)
+    out = Path(args.out or f"results/propulsion_v{p.speed:.1f}.mp4")
+    opts = RenderOptions(
+        width=args.width,
+        height=args.height,
+        fps=args.fps,
+        slowmo=args.slowmo,
+        camera=args.camera,
+        arrow_scale=ARROW_SCALE if args.arrow_scale is None else args.arrow_scale,
+        shadows=not args.no_shadows,
+    )
+    try:  # checks that need no OpenGL first, then the backend (before MuJoCo is imported)
+        opts.check()
+        if out.suffix.lower() != ".mp4":
+            raise RenderError(f"--out {str(out)!r}: the video must end in .mp4")
+        if args.still is not None and not p.phi0_deg <= args.still <= p.phi_f_deg:
+            raise RenderError(
+                f"--still {args.still!r} deg: must lie in the push arc "
+                f"[phi0_deg, phi_f_deg] = [{p.phi0_deg:g}, {p.phi_f_deg:g}] deg"
+            )
+        backend = use_backend(args.backend)
+    except (RenderError, BackendError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    # MuJoCo may be imported from here on.
+    from harness.analytic import ReachError
+    from harness.render.stick import save_stick_figures
+    from harness.render.video import render_video
+    from harness.sim.replay import replay
+
+    try:
+        rep = replay(p, torques=args.torques)
+        contributions = None
+        if args.contributions:
+            from harness.sim.experiments import simulated_contributions
+
+            contributions = simulated_contributions(rep)
+        res = render_video(rep, out, opts, contributions, args.still, progress=sys.stderr.isatty())
+        strip = save_stick_figures(rep, args.strip) if args.strip else []
+    except (RenderError, ReachError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    s = res.schedule
+    push_s = rep.trajectory.t[-1] - rep.trajectory.t[0]
+    print(
+        f"wrote {res.video}: {res.n_frames} frames {opts.width}x{opts.height} at {s.fps:g} fps "
+        f"= {s.video_duration:.2f} s of video for the {push_s:.4f} s push "
+        f"({s.slowmo:g}x slower), backend {backend}"
+    )
+    print(
+        f"rendered in {res.total_seconds:.2f} s: {res.total_fps:.1f} frames/s end to end, "
+        f"{res.gl_fps:.1f} frames/s for MuJoCo scene + render"
+    )
+    print(f"wrote {res.frames_csv}")
+    if res.still is not None:
+        print(f"wrote {res.still}")
+    for path in strip:
+        print(f"wrote {path}")
+    return 0
