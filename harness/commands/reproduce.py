@@ -1,0 +1,21 @@
+"""``python -m harness reproduce``: regenerate every figure, table and the video in results/."""
+
+from __future__ import annotations
+
+import argparse
+
+HELP = "regenerate every figure, table, the video and REPORT.md in results/"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="results", help="output folder")
+    p.add_argument("--no-video", action="store_true", help="skip the offscreen video")
+
+
+def run(args: argparse.Namespace) -> int:
+    from harness.cli import load_params
+    from harness.report.reproduce import reproduce
+
+    seconds = reproduce(args.out, load_params(args.params), video=not args.no_video)
+    print(f"wrote {args.out}/ in {seconds:.1f} s (see {args.out}/REPORT.md)")
+    return 0

@@ -1,0 +1,86 @@
+"""results/REPORT.md: the paper's claims, the validation table, the seed notes, the figures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+
+
+def write_report(out: Path, res, video: bool = True) -> Path:
+    """Write ``out/REPORT.md`` from computed :class:`~harness.report.reproduce.Results`."""
+    from harness.sim.validate import markdown_table
+
+    a = res.analysis
+    n_pass = sum(c.passed for c in res.checks)
+    lines = [
+        "# Reproduction of the paper's results",
+        "",
+        "Regenerate everything in this folder with `python -m harness reproduce` (or `make demo`).",
+        f"Parameters: Table 1 (see `python -m harness params`); {len(a)} wheel angles from "
+        f"{a.phi_deg[0]:g}° to {a.phi_deg[-1]:g}°; MuJoCo {mujoco.__version__}.",
+        "",
+        "## The paper's claims",
+        "",
+        "| claim | paper | ours | | how we measure it |",
+        "|---|---|---|---|---|",
+    ]
+    for c in res.claims:
+        verdict = "agreed" if c.agreed else "differs"
+        lines.append(f"| {c.claim} | {c.paper} | {c.ours} | {verdict} | {c.how} |")
+    lines += [
+        "",
+        "The literature range is the paper's own comparison: our mean FEF lies slightly above it,",
+        'as the paper\'s does ("slightly greater than reported average values").',
+        "",
+        "## Validation by MuJoCo",
+        "",
+        "The MJCF model (`mjcf/wheelchair_user.xml`) replays the analytic joint moments as motor",
+        "torques in a forward simulation (RK4); the decomposition is checked by three simulated",
+        "experiments on an ergometer flywheel (inertial: gravity off, no torques, speed held;",
+        "gravitational and active: quasi-static). Forces are compared as fractions of the push's",
+        f"peak analytic |F|. {n_pass} of {len(res.checks)} checks pass "
+        "(`validation.json`, `validation.md`).",
+        "",
+        markdown_table(res.checks),
+        "## Where the printed paper is inconsistent",
+        "",
+        "The printed hand–rim constraint cannot reach φf = 145° with the Table 1 dimensions, and",
+        "the printed k_G cancels the rolling resistance. The code uses the physically consistent",
+        "readings (shoulder 0.05 m ahead of the axle; k_G gravity only), which reproduce the",
+        "paper's results. Evidence and numbers: [docs/seed-notes.md](../docs/seed-notes.md).",
+        "",
+        "## Figures",
+        "",
+        "Fig. 2: stick figures of the simulated push at 1.0 m/s with the rim force",
+        "(`fig2_stick_figures.csv`).",
+        "",
+        "![Fig. 2](fig2_stick_figures.png)",
+        "",
+        "Fig. 3: FEF and the radial contributions at 1.0 m/s (`analysis_v1.0.csv`).",
+        "",
+        "![Fig. 3 left](fig3_fef.png)",
+        "![Fig. 3 right](fig3_radial_contributions.png)",
+        "",
+        "Fig. 4: joint moments, optimal against F_r = 0 (`analysis_v1.0.csv`); the inertial radial",
+        "contribution by speed (`inertial_by_speed.csv`, `sweep.csv`).",
+        "",
+        "![Fig. 4 left](fig4_joint_moments.png)",
+        "![Fig. 4 right](fig4_inertial_by_speed.png)",
+        "",
+        "MuJoCo against the analytic rim forces at 1.0 m/s (`compare_v1.0.csv`).",
+        "",
+        "![simulated vs analytic](fig_simulated_vs_analytic.png)",
+        "",
+    ]
+    if video:
+        lines += [
+            "## Video",
+            "",
+            "[propulsion_v1.0.mp4](propulsion_v1.0.mp4): the simulated push at 1.0 m/s from the",
+            "side camera, with the rim force and its components.",
+            "",
+        ]
+    path = out / "REPORT.md"
+    path.write_text("\n".join(lines))
+    return path

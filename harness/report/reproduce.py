@@ -1,0 +1,189 @@
+"""``results/`` from the code: tables (CSV/JSON), figures (PNG + SVG), video and REPORT.md.
+
+:func:`write_tables` writes every number (the drift test regenerates exactly these);
+:func:`reproduce` adds the figures, the video and the report.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from harness.analytic.analysis import SWEEP_COLUMNS, Analysis, analyze, sweep, write_csv
+from harness.params import Params
+
+SPEEDS = (0.5, 1.0, 1.5, 2.0)
+SAMPLES = 161
+#: Files the drift test compares number by number.
+TABLES = (
+    "analysis_v1.0.csv",
+    "sweep.csv",
+    "inertial_by_speed.csv",
+    "compare_v1.0.csv",
+    "fig2_stick_figures.csv",
+    "claims.csv",
+    "validation.json",
+)
+FIGURES = (
+    "fig2_stick_figures.png",
+    "fig3_fef.png",
+    "fig3_radial_contributions.png",
+    "fig4_joint_moments.png",
+    "fig4_inertial_by_speed.png",
+    "fig_simulated_vs_analytic.png",
+)
+VIDEO = "propulsion_v1.0.mp4"
+
+
+@dataclass
+class Results:
+    """What the tables, figures and report are made of."""
+
+    params: Params
+    analysis: Analysis
+    by_speed: list[Analysis]
+    replay: object  # harness.sim.replay.PushReplay
+    checks: list  # harness.sim.validate.Check
+    claims: list  # harness.report.claims.Claim
+
+
+Step = Callable[[str], None]
+
+
+def compute(p: Params, step: Step) -> Results:
+    from harness.analytic.profiles import example_profile
+    from harness.report.claims import claims
+    from harness.sim.replay import replay
+    from harness.sim.validate import measured_push, validate
+
+    step("analytic framework at 1.0 m/s")
+    p1 = p.replace(speed=1.0)
+    a = analyze(p1, samples=SAMPLES)
+    by_speed = [analyze(p.replace(speed=v), samples=SAMPLES) for v in SPEEDS]
+    step("claims (crossover speed)")
+    cl = claims(a)
+    step("MuJoCo replay at 1.0 m/s")
+    rep = replay(p1)
+    step("MuJoCo validation suite")
+    checks = validate(p, SPEEDS, example_profile(p), measured=measured_push(p))
+    return Results(p, a, by_speed, rep, checks, cl)
+
+
+def write_tables(out: str | Path, p: Params | None = None, step: Step | None = None) -> Results:
+    """Write every table of results/ into ``out``; return what they were made of."""
+    from harness.sim.compare import write_compare
+    from harness.sim.validate import write_reports
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    p = p or Params()
+    step = step or (lambda _s: None)
+    res = compute(p, step)
+    step("tables")
+    res.analysis.to_csv(out / "analysis_v1.0.csv")
+    write_csv(out / "sweep.csv", SWEEP_COLUMNS, sweep(SPEEDS, p, SAMPLES))
+    header = ["phi_deg"] + [f"Fr_inertial_v{v:g}_N" for v in SPEEDS] + ["Fr_gravity_N"]
+    cols = [res.by_speed[0].phi_deg] + [r.Fr_inertial_N for r in res.by_speed]
+    write_csv(
+        out / "inertial_by_speed.csv",
+        header,
+        np.column_stack(cols + [res.by_speed[0].Fr_gravity_N]),
+    )
+    write_compare(res.replay, out / "compare_v1.0.csv", out / "fig_simulated_vs_analytic.png")
+    names, table = stick_table(res.replay)
+    write_csv(out / "fig2_stick_figures.csv", names, table)
+    _write_claims(res.claims, out / "claims.csv")
+    write_reports(res.checks, out / "validation.json", out / "validation.md")
+    return res
+
+
+def stick_table(rep) -> tuple[list[str], np.ndarray]:
+    """The numbers behind Fig. 2: at each stick-figure instant, the simulated joint positions
+    [m] (ground frame) and the simulated rim force [N]."""
+    from harness.render.stick import STICK_FIGURES, instants, stick_points
+
+    p = rep.analytic.params
+    tr = rep.trajectory
+    steps = instants(np.degrees(tr.phi(p)), STICK_FIGURES)
+    pts = stick_points(rep, steps)
+    names = ["phi_deg", "t_s"]
+    cols = [np.degrees(tr.phi(p))[steps], tr.t[steps]]
+    for key in ("axle", "shoulder", "elbow", "hand"):
+        names += [f"{key}_x_m", f"{key}_y_m"]
+        cols += [pts[key][:, 0], pts[key][:, 1]]
+    names += ["Fx_N", "Fy_N"]
+    cols += [tr.readout.F[steps, 0], tr.readout.F[steps, 1]]
+    return names, np.column_stack(cols)
+
+
+def _write_claims(claims: list, path: Path) -> None:
+    import csv
+
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["claim", "paper", "ours", "agreed", "how"])
+        for c in claims:
+            d = asdict(c)
+            w.writerow(
+                [d["claim"], d["paper"], d["ours"], "agreed" if c.agreed else "differs", d["how"]]
+            )
+
+
+def write_figures(out: Path, res: Results) -> None:
+    from harness.render.stick import save_stick_figures
+    from harness.report import figures
+
+    figures.fig3_fef(res.analysis, out / "fig3_fef.png")
+    figures.fig3_radial(res.analysis, out / "fig3_radial_contributions.png")
+    figures.fig4_joint_moments(res.analysis, out / "fig4_joint_moments.png")
+    figures.fig4_inertial_by_speed(res.by_speed, out / "fig4_inertial_by_speed.png")
+    save_stick_figures(res.replay, out / "fig2_stick_figures.png", out / "fig2_stick_figures.svg")
+
+
+def reproduce(out: str | Path = "results", p: Params | None = None, video: bool = True) -> float:
+    """Regenerate everything in ``out``; returns the wall time [s]."""
+    from tqdm import tqdm
+
+    from harness.report.markdown import write_report
+
+    t0 = time.perf_counter()
+    out = Path(out)
+    bar = tqdm(total=7 + video, desc="reproduce", unit="step")
+    started: list[str] = []
+
+    def step(text: str) -> None:
+        if started:
+            bar.update(1)
+        started.append(text)
+        bar.set_postfix_str(text)
+
+    res = write_tables(out, p, step)
+    step("figures")
+    write_figures(out, res)
+    if video:
+        step("video (offscreen rendering)")
+        write_video(out / VIDEO, res.params)
+    step("REPORT.md")
+    write_report(out, res, video=video)
+    bar.update(1)
+    bar.close()
+    return time.perf_counter() - t0
+
+
+def write_video(path: Path, p: Params) -> None:
+    """The propulsion video at 1.0 m/s, small (a few hundred kB), in a subprocess so that the
+    rendering backend is chosen before MuJoCo is imported."""
+    import subprocess
+    import sys
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        params = Path(tmp) / "params.json"
+        p.replace(speed=1.0).save(params)
+        cmd = [sys.executable, "-m", "harness", "render", "--params", str(params), "--speed", "1.0",
+               "--width", "480", "--height", "360", "--fps", "30", "--out", str(path)]  # fmt: skip
+        subprocess.run(cmd, check=True, capture_output=True, text=True)
