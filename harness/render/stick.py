@@ -134,7 +134,11 @@ def stick_figure(
 
 
 def save_stick_figures(
-    rep: PushReplay, *paths: str | Path, n: int = STICK_FIGURES, scale: float = FORCE_SCALE, spread: float = 0.0
+    rep: PushReplay,
+    *paths: str | Path,
+    n: int = STICK_FIGURES,
+    scale: float = FORCE_SCALE,
+    spread: float = 0.0,
 ) -> list[Path]:
     """Write the stick-figure plot to every path (format from the suffix: .png, .svg, .pdf)."""
     fig = stick_figure(rep, n=n, scale=scale, spread=spread)
