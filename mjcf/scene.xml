@@ -20,8 +20,8 @@
     <light pos="0.2 -1.5 2.5" dir="0 0.5 -1" directional="true"/>
     <geom name="floor" size="0 0 0.05" type="plane" material="groundplane" contype="0" conaffinity="0"/>
     <!-- Fixed side view from the left (-y) of the whole push (the chair travels ~0.43 m). -->
-    <camera name="side" pos="0.25 -2.6 0.65" xyaxes="1 0 0 0 0 1" fovy="45"/>
-    <!-- Three-quarter view from the front left, following the chair. -->
-    <camera name="front_3q" mode="trackcom" pos="1.6 -1.8 1.1" xyaxes="0.75 0.66 0 -0.25 0.28 0.93" fovy="45"/>
+    <camera name="side" pos="0.22 -2.1 0.6" xyaxes="1 0 0 0 0 1" fovy="45"/>
+    <!-- Three-quarter view from the front left, aimed at the seated user, following the chair. -->
+    <camera name="front_3q" mode="trackcom" pos="1.9 -2.2 1.3" xyaxes="0.792 0.611 0 -0.139 0.181 0.974" fovy="40"/>
   </worldbody>
 </mujoco>

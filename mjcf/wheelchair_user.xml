@@ -27,10 +27,10 @@
           <geom type="cylinder" rgba="0.12 0.12 0.12 1"/>
         </default>
         <default class="pushrim">
-          <geom type="cylinder" rgba="0.75 0.75 0.8 1"/>
+          <geom type="cylinder" rgba="0.8 0.8 0.85 0.3"/>
         </default>
         <default class="spoke">
-          <geom type="capsule" size="0.004" rgba="0.6 0.6 0.6 1"/>
+          <geom type="capsule" size="0.006" rgba="0.85 0.85 0.85 1"/>
         </default>
         <default class="frame">
           <geom type="capsule" size="0.015" rgba="0.25 0.35 0.45 1"/>
@@ -51,6 +51,8 @@
   <worldbody>
     <!-- Chair frame origin at the axle, a rear-wheel radius R2 = 0.3048 above the floor. -->
     <body name="chair" childclass="wheelchair_user" pos="0 0 0.3048">
+      <!-- Rolling resistance |F_roll| = 30 N (Table 1) as friction loss on x: a constant force
+           opposing the motion whenever the chair rolls. -->
       <joint name="x" type="slide" axis="1 0 0" frictionloss="30"/>
       <!-- m_C = 75.714 kg (Table 1). The chair only translates, so its centre of mass and
            inertia do not enter the dynamics; they are set to a plausible seated trunk. -->
@@ -70,8 +72,8 @@
         <geom name="tyre" class="tyre" size="0.3048 0.012" pos="0 0.06 0" zaxis="0 1 0"/>
         <geom name="pushrim" class="pushrim" size="0.2794 0.004" pos="0 0.02 0" zaxis="0 1 0"/>
         <!-- Spokes to 0.95 R2. -->
-        <geom name="spoke_a" class="spoke" fromto="-0.28956 0.045 0 0.28956 0.045 0"/>
-        <geom name="spoke_b" class="spoke" fromto="0 0.045 -0.28956 0 0.045 0.28956"/>
+        <geom name="spoke_a" class="spoke" fromto="-0.28956 0.01 0 0.28956 0.01 0"/>
+        <geom name="spoke_b" class="spoke" fromto="0 0.01 -0.28956 0 0.01 0.28956"/>
         <!-- R1 = 0.2794 m at phi0 = 65 deg: R1 (-cos phi0, sin phi0) (Table 1, Table 2). -->
         <site name="rim" pos="-0.1180795423 0 0.2532223957"/>
       </body>
