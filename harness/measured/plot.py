@@ -11,6 +11,8 @@ from harness.measured.analysis import SIDES, MeasuredResult
 def plot_tangential_force(res: MeasuredResult, path: str | Path) -> Path | None:
     """One panel per steady push: F_t measured (2·Mz/R1) and modelled, both sides [N].
 
+    Writes the PNG (≥ 1200 × 800 px for two rows of panels) and an SVG beside it.
+
     Returns the path, or None when no steady push was analysed (nothing to plot).
     """
     import matplotlib
@@ -24,7 +26,7 @@ def plot_tangential_force(res: MeasuredResult, path: str | Path) -> Path | None:
     ncol = min(5, len(pushes))
     nrow = math.ceil(len(pushes) / ncol)
     fig, axes = plt.subplots(
-        nrow, ncol, figsize=(3.2 * ncol, 2.8 * nrow), sharey=True, squeeze=False
+        nrow, ncol, figsize=(3.2 * ncol, max(2.8 * nrow, 5.4)), sharey=True, squeeze=False
     )
     for ax in axes.flat[len(pushes) :]:
         ax.set_visible(False)
@@ -52,6 +54,7 @@ def plot_tangential_force(res: MeasuredResult, path: str | Path) -> Path | None:
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=160)
+    fig.savefig(path.with_suffix(".svg"))
     plt.close(fig)
     return path

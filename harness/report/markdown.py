@@ -73,6 +73,7 @@ def write_report(out: Path, res, video: bool = True) -> Path:
         "![simulated vs analytic](fig_simulated_vs_analytic.png)",
         "",
     ]
+    lines += measured_section(res.measured)
     if video:
         lines += [
             "## Video",
@@ -84,3 +85,47 @@ def write_report(out: Path, res, video: bool = True) -> Path:
     path = out / "REPORT.md"
     path.write_text("\n".join(lines))
     return path
+
+
+def measured_section(res) -> list[str]:
+    """The SmartWheel recording: the framework on measured speed profiles."""
+    import numpy as np
+
+    from harness.measured.analysis import push_row
+
+    rows = [push_row(r) for r in res.steady_pushes if r.analysed]
+    excluded = [r for r in res.pushes if not r.analysed]
+    ratio = np.array([r["Ft_model_mean_N"] / r["Ft_meas_mean_N"] for r in rows])
+    fef_meas = np.array([r["FEF_meas"] for r in rows])
+    fef_model = np.array([r["FEF_model"] for r in rows])
+    speed = np.array([r["speed_mean_mps"] for r in rows])
+    out = [
+        "## Measured speed profiles (the paper's next step)",
+        "",
+        "The framework on a real SmartWheel recording (`data/smartwheel/`, Kinetics Toolkit,",
+        "Apache-2.0): `python -m harness measured --froll estimate`; per push in",
+        "[measured/pushes.csv](measured/pushes.csv). Measured forces are one wheel × 2.",
+        "",
+        f"- pushes found: {len(res.pushes)}, steady and analysed: {len(rows)} "
+        f"(mean speed {speed.mean():.3f} m/s, {speed.min():.3f}–{speed.max():.3f}); "
+        f"not analysed: {len(excluded)}"
+        + (
+            ""
+            if not excluded
+            else " (" + "; ".join(f"push {r.number}: {r.reason}" for r in excluded) + ")"
+        ),
+        f"- rolling resistance from the coast-down between pushes: {res.F_roll_N:.2f} N for both "
+        f"wheels ({res.F_roll_source}); Table 1 assumes −30 N",
+        f"- mean tangential force, model / measured: median {np.median(ratio):.2f} "
+        f"(range {ratio.min():.2f}–{ratio.max():.2f})",
+        f"- FEF: measured {fef_meas.mean():.3f}, model {fef_model.mean():.3f} (means over the "
+        "steady pushes). The model's trunk is fixed and its hand is a hinge at a rim point "
+        "placed by a documented rule (`harness.measured.contact`), so the gap between the two "
+        "FEFs is not something the model resolves",
+        "- the MuJoCo replay of the first steady push's measured motion holds its speed profile "
+        "(checks `*_measured` in the validation table)",
+        "",
+        "![measured vs model](measured/ft_measured_vs_model.png)",
+        "",
+    ]
+    return out

@@ -27,6 +27,7 @@ TABLES = (
     "fig2_stick_figures.csv",
     "claims.csv",
     "validation.json",
+    "measured/pushes.csv",
 )
 FIGURES = (
     "fig2_stick_figures.png",
@@ -35,6 +36,7 @@ FIGURES = (
     "fig4_joint_moments.png",
     "fig4_inertial_by_speed.png",
     "fig_simulated_vs_analytic.png",
+    "measured/ft_measured_vs_model.png",
 )
 VIDEO = "propulsion_v1.0.mp4"
 
@@ -49,6 +51,7 @@ class Results:
     replay: object  # harness.sim.replay.PushReplay
     checks: list  # harness.sim.validate.Check
     claims: list  # harness.report.claims.Claim
+    measured: object  # harness.measured.analysis.MeasuredResult (coast-down F_roll)
 
 
 Step = Callable[[str], None]
@@ -56,6 +59,7 @@ Step = Callable[[str], None]
 
 def compute(p: Params, step: Step) -> Results:
     from harness.analytic.profiles import example_profile
+    from harness.measured.analysis import analyse_recording
     from harness.report.claims import claims
     from harness.sim.replay import replay
     from harness.sim.validate import measured_push, validate
@@ -70,11 +74,14 @@ def compute(p: Params, step: Step) -> Results:
     rep = replay(p1)
     step("MuJoCo validation suite")
     checks = validate(p, SPEEDS, example_profile(p), measured=measured_push(p))
-    return Results(p, a, by_speed, rep, checks, cl)
+    step("SmartWheel recording")
+    measured = analyse_recording(p=p, froll="estimate")
+    return Results(p, a, by_speed, rep, checks, cl, measured)
 
 
 def write_tables(out: str | Path, p: Params | None = None, step: Step | None = None) -> Results:
     """Write every table of results/ into ``out``; return what they were made of."""
+    from harness.measured.analysis import write_pushes_csv
     from harness.sim.compare import write_compare
     from harness.sim.validate import write_reports
 
@@ -98,6 +105,7 @@ def write_tables(out: str | Path, p: Params | None = None, step: Step | None = N
     write_csv(out / "fig2_stick_figures.csv", names, table)
     _write_claims(res.claims, out / "claims.csv")
     write_reports(res.checks, out / "validation.json", out / "validation.md")
+    write_pushes_csv(res.measured, out / "measured" / "pushes.csv")
     return res
 
 
@@ -134,6 +142,7 @@ def _write_claims(claims: list, path: Path) -> None:
 
 
 def write_figures(out: Path, res: Results) -> None:
+    from harness.measured.plot import plot_tangential_force
     from harness.render.stick import save_stick_figures
     from harness.report import figures
 
@@ -142,6 +151,7 @@ def write_figures(out: Path, res: Results) -> None:
     figures.fig4_joint_moments(res.analysis, out / "fig4_joint_moments.png")
     figures.fig4_inertial_by_speed(res.by_speed, out / "fig4_inertial_by_speed.png")
     save_stick_figures(res.replay, out / "fig2_stick_figures.png", out / "fig2_stick_figures.svg")
+    plot_tangential_force(res.measured, out / "measured" / "ft_measured_vs_model.png")
 
 
 def reproduce(out: str | Path = "results", p: Params | None = None, video: bool = True) -> float:
@@ -152,7 +162,7 @@ def reproduce(out: str | Path = "results", p: Params | None = None, video: bool 
 
     t0 = time.perf_counter()
     out = Path(out)
-    bar = tqdm(total=7 + video, desc="reproduce", unit="step")
+    bar = tqdm(total=8 + video, desc="reproduce", unit="step")
     started: list[str] = []
 
     def step(text: str) -> None:
