@@ -2,19 +2,9 @@
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
 
-
-def _best(fn: Callable[[], object], repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from harness.bench import best_time
 
 
 def run(quick: bool = False) -> list[dict]:
@@ -46,9 +36,9 @@ def run(quick: bool = False) -> list[dict]:
         for _ in range(steps):
             step(m, d)
 
-    t_replay = _best(stepping, repeats)
-    t_bare = _best(bare, repeats)
-    t_full = _best(lambda: replay(p, m=m), max(1, repeats // 2))
+    t_replay = best_time(stepping, repeats)
+    t_bare = best_time(bare, repeats)
+    t_full = best_time(lambda: replay(p, m=m), max(1, repeats // 2))
     ratio = t_bare / t_replay
     return [
         {"name": "replay steps (one push, 1 m/s)", "value": steps, "unit": "steps",
