@@ -134,7 +134,7 @@ def test_sweep_cli_one_row_per_speed(tmp_path) -> None:
 def test_sweep_rejects_bad_speeds(capsys) -> None:
     with pytest.raises(SystemExit):
         cli_main(["sweep", "--speeds", "1,-2"])
-    assert "every speed must be > 0" in capsys.readouterr().err
+    assert "--speeds item 2 = -2.0: must be finite and > 0 [m/s]" in capsys.readouterr().err
 
 
 def test_help_lists_the_commands() -> None:

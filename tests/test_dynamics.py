@@ -172,9 +172,7 @@ def _energy(kin, p: Params) -> np.ndarray:
     cm_B = pts["shoulder"] + p.b / p.B * (pts["elbow"] - pts["shoulder"])
     cm_A = pts["elbow"] + p.a / p.A * (pts["hand"] - pts["elbow"])
     down = np.array([-np.sin(p.eta), -np.cos(p.eta)])  # gravity direction in the slope frame
-    V = -p.g * (
-        (p.m_C + p.m_R) * pts["axle"] @ down + p.m_B * cm_B @ down + p.m_A * cm_A @ down
-    )
+    V = -p.g * ((p.m_C + p.m_R) * pts["axle"] @ down + p.m_B * cm_B @ down + p.m_A * cm_A @ down)
     return T + V
 
 

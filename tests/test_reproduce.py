@@ -10,16 +10,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness.report.reproduce import FIGURES, TABLES, VIDEO, write_tables
+from harness.report.markdown import write_report
+from harness.report.reproduce import FIGURES, TABLES, VIDEO, Results, write_tables
 
 RESULTS = Path(__file__).resolve().parents[1] / "results"
 
 
 @pytest.fixture(scope="module")
-def regenerated(tmp_path_factory) -> Path:
+def regenerated_results(tmp_path_factory) -> tuple[Path, Results]:
     out = tmp_path_factory.mktemp("results")
-    write_tables(out)
-    return out
+    return out, write_tables(out)
+
+
+@pytest.fixture(scope="module")
+def regenerated(regenerated_results) -> Path:
+    return regenerated_results[0]
 
 
 def _rows(path: Path) -> list[list[str]]:
@@ -51,7 +56,8 @@ def test_committed_table_matches_the_code(regenerated: Path, name: str) -> None:
         b = json.loads(old.read_text())["checks"]
         assert [c["name"] for c in a] == [c["name"] for c in b]
         for ca, cb in zip(a, b, strict=True):
-            assert ca["passed"] == cb["passed"] and ca["tolerance"] == pytest.approx(cb["tolerance"])
+            assert ca["passed"] == cb["passed"], ca["name"]
+            assert ca["tolerance"] == pytest.approx(cb["tolerance"]), ca["name"]
             assert np.isclose(ca["value"], cb["value"], rtol=1e-6, atol=1e-9), ca["name"]
     else:
         _same_table(new, old)
@@ -76,3 +82,19 @@ def test_committed_video_is_small_and_linked() -> None:
     video = RESULTS / VIDEO
     assert 20_000 < video.stat().st_size < 1_000_000
     assert VIDEO in (RESULTS / "REPORT.md").read_text()
+
+
+def test_committed_report_matches_the_code(regenerated_results) -> None:
+    """REPORT.md's text (claims, measured summary, prose) is regenerated too. The validation
+    rows are compared number by number through validation.json above (their last printed
+    digit of a 1e-17 residual may differ between machines), and the relative link to
+    docs/seed-notes.md depends on the output folder."""
+    out, res = regenerated_results
+    new = write_report(out, res).read_text().splitlines()
+    old = (RESULTS / "REPORT.md").read_text().splitlines()
+    checks = {f"| {c.name} |" for c in res.checks}
+    assert len(new) == len(old)
+    for a, b in zip(new, old, strict=True):
+        if "seed-notes.md](" in b or any(b.startswith(c) for c in checks):
+            continue
+        assert a == b

@@ -11,11 +11,20 @@ import pytest
 
 from harness.analytic.analysis import analyze
 from harness.analytic.profiles import example_profile
-from harness.params import Params
+from harness.params import ParameterError, Params
 from harness.sim import model as sim_model
-from harness.sim.replay import SimulationError, check_step, replay, set_start, simulate, stage_times
+from harness.sim.replay import (
+    SimulationError,
+    check_step,
+    control_callback,
+    replay,
+    set_start,
+    simulate,
+    stage_times,
+)
 from harness.sim.validate import (
     TOL_SPEED,
+    decomposition_checks,
     force_errors,
     measured_push,
     replay_checks,
@@ -54,10 +63,35 @@ def test_reports(checks_1ms, tmp_path) -> None:
     assert md.count("\n") == len(checks_1ms) + 2
 
 
-def test_other_subject_on_a_slope_replays() -> None:
-    p = Params(h=0.08, v=0.66, A=0.28, m_A=3.1, eta_deg=2.0, speed=1.2)
+@pytest.mark.parametrize("eta_deg", [2.0, 12.0])
+def test_other_subject_on_a_slope_replays_and_decomposes(eta_deg: float) -> None:
+    """On a slope too: the replay holds, and the gravitational experiment is quasi-static
+    (the ergometer flywheel is gravity-compensated, so only the chair has weight)."""
+    p = Params(h=0.08, v=0.66, A=0.28, m_A=3.1, J_A=0.0012, eta_deg=eta_deg, speed=1.2)
     rep = replay(p)
-    assert all(c.passed for c in replay_checks(rep, "other")), replay_checks(rep, "other")
+    checks = replay_checks(rep, "other") + decomposition_checks(rep, "other")
+    assert all(c.passed for c in checks), [c for c in checks if not c.passed]
+
+
+def test_torques_are_applied_at_the_rk4_stage_times() -> None:
+    """MuJoCo calls the control callback at t, t + h/2, t + h/2, t + h in an RK4 step, and the
+    replay evaluates τ there: the speed then holds to 1e-6 m/s, where holding each step's
+    torque over the step gives about 5e-5 m/s (still inside the 1e-4 tolerance)."""
+    m = sim_model.build()
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    h = m.opt.timestep
+    times: list[float] = []
+    with control_callback(lambda _m, dd: times.append(dd.time)):
+        mujoco.mj_step(m, d)
+    assert times == pytest.approx([0.0, h / 2, h / 2, h], abs=1e-15)
+    rep = replay()
+    assert np.abs(rep.trajectory.xd - 1.0).max() < 1e-6
+
+
+def test_too_slow_for_the_replay_is_refused() -> None:
+    with pytest.raises(ParameterError, match=r"0.01 m/s is below 0.05 m/s"):
+        replay(Params(speed=0.01))
 
 
 def test_wrong_torques_fail_the_speed_check() -> None:

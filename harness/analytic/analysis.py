@@ -27,7 +27,7 @@ from harness.analytic.kinematics import (
     MotionProfile,
     kinematics_from_profile,
 )
-from harness.params import Params
+from harness.params import ParameterError, Params
 
 Array = NDArray[np.float64]
 
@@ -123,7 +123,7 @@ def analyze_kinematics(kin: Kinematics, p: Params, solver: Solver = "closed_form
     terms = model_terms(kin, p)
     A, b = equation_terms(kin, p, terms)
     if solver not in ("closed_form", "osqp"):
-        raise ValueError(f"solver = {solver!r}: expected 'closed_form' or 'osqp'")
+        raise ParameterError(f"solver = {solver!r}: expected 'closed_form' or 'osqp'")
     sol: Solution = solve_closed_form(A, b) if solver == "closed_form" else solve_osqp(A, b)
     phi = model.wheel_angle(kin.x, p)
     tan = solve_tangential(A, b, phi)
@@ -160,7 +160,7 @@ def analyze_kinematics(kin: Kinematics, p: Params, solver: Solver = "closed_form
 def push_times(p: Params, samples: int, profile: MotionProfile) -> Array:
     """Times [s] of ``samples`` wheel angles evenly spaced from φ0 to φf inclusive."""
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
+        raise ParameterError(f"samples = {samples!r}: must be an integer >= 2")
     x = np.linspace(0.0, p.push_distance, int(samples))
     return profile.time_at(x)
 

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from harness.analytic import model
-from harness.params import Params
+from harness.params import ParameterError, Params
 
 Array = NDArray[np.float64]
 
@@ -45,7 +45,7 @@ class ConstantSpeed(MotionProfile):
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.speed) and self.speed > 0):
-            raise ValueError(f"speed = {self.speed!r}: must be finite and > 0 [m/s]")
+            raise ParameterError(f"speed = {self.speed!r}: must be finite and > 0 [m/s]")
 
     def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array]:
         t = np.asarray(t, dtype=float)
@@ -83,6 +83,11 @@ class Kinematics:
         return np.stack([self.xdd, self.betadd, self.alphadd], axis=-1)
 
 
+def _metres(value: float) -> str:
+    """A length [m] for a message: 4 decimals, or 4 significant digits when huge."""
+    return f"{value:.4f}" if abs(value) < 1e4 else f"{value:.4g}"
+
+
 def arm_angles(x: ArrayLike, p: Params) -> tuple[Array, Array]:
     """Solve c(q) = 0 (Eq. 1) for β, α [rad] at chair displacements x [m].
 
@@ -101,13 +106,14 @@ def arm_angles(x: ArrayLike, p: Params) -> tuple[Array, Array]:
         i = int(np.argmax(bad))
         phi_deg = float(np.degrees(model.wheel_angle(x[i], p)))
         limit = (
-            f"longer than the arm length A + B = {p.A + p.B:.4f} m"
+            f"longer than the arm length A + B = {_metres(p.A + p.B)} m"
             if too_far[i]
-            else f"shorter than |A - B| = {abs(p.A - p.B):.4f} m"
+            else f"shorter than |A - B| = {_metres(abs(p.A - p.B))} m"
         )
         raise ReachError(
-            f"hand cannot reach the rim at wheel angle phi = {phi_deg:.3f} deg (x = {x[i]:.4f} m): "
-            f"shoulder-to-contact distance {d[i]:.4f} m is {limit}"
+            f"hand cannot reach the rim at wheel angle phi = {phi_deg:.3f} deg "
+            f"(x = {_metres(x[i])} m): "
+            f"shoulder-to-contact distance {_metres(d[i])} m is {limit}"
         )
     psi = np.arctan2(px, -py)  # direction of the shoulder→hand line from the downward vertical
     gamma_b = np.arccos(np.clip((p.B**2 + d**2 - p.A**2) / (2 * p.B * d), -1.0, 1.0))

@@ -378,8 +378,10 @@ def read_profile_csv(
     src = str(path)
     if not path.is_file():
         raise ProfileError(f"profile file {src!r} does not exist")
-    with path.open(newline="") as fh:
+    with path.open(newline="", encoding="utf-8-sig") as fh:  # a spreadsheet's BOM is not data
         lines = fh.read().splitlines()
+    while lines and not lines[-1].strip():  # blank lines at the end hold no samples
+        lines.pop()
     if not lines or not lines[0].strip():
         raise ProfileError(f"{src}: empty file; expected a header row with {TIME_COLUMN!r}")
     _sniff_delimiter(lines[0], src)

@@ -138,7 +138,12 @@ def run(quick: bool = False, params: Any = None) -> list[dict[str, Any]]:
         reps = max(1, repeats // 2) if "OSQP" in name else repeats
         seconds = best_time(fn, reps)
         rows.append(
-            {"case": name, "samples": N, "time_ms": 1e3 * seconds, "per_10k_ms": 1e3 * seconds,
-             "note": f"best of {reps}"}  # fmt: skip
+            {
+                "case": name,
+                "samples": N,
+                "time_ms": 1e3 * seconds,
+                "per_10k_ms": 1e3 * seconds,
+                "note": f"best of {reps}",
+            }  # fmt: skip
         )
     return rows

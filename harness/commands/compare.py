@@ -14,14 +14,15 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--torques", choices=("optimal", "tangential"), default="optimal")
     p.add_argument(
         "--out",
-        default="results/compare_v1.0.csv",
-        help="CSV; the plot goes beside it (.png, .svg)",
+        default=None,
+        help="CSV (default results/compare_v<speed>.csv); the plot goes beside it (.png, .svg)",
     )
     p.add_argument("--png", default=None, help="plot path (default: the CSV's with .png)")
 
 
 def run(args: argparse.Namespace) -> int:
     from harness.cli import load_params
+    from harness.commands import speed_tag
     from harness.sim.compare import write_compare
     from harness.sim.replay import replay
     from harness.sim.validate import force_errors
@@ -30,7 +31,8 @@ def run(args: argparse.Namespace) -> int:
     if args.speed is not None:
         p = p.replace(speed=args.speed)
     rep = replay(p, torques=args.torques)
-    csv_path, png_path = write_compare(rep, args.out, args.png)
+    out = args.out or f"results/compare_v{speed_tag(p.speed)}.csv"
+    csv_path, png_path = write_compare(rep, out, args.png)
     rms, mx = force_errors(rep)
     print(
         f"wrote {csv_path} ({len(rep.trajectory.t)} steps) and {png_path}: "

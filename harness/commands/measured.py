@@ -42,7 +42,12 @@ def configure(p: argparse.ArgumentParser) -> None:
         default=None,
         help="SmartWheel CSV (default: the shipped data/smartwheel/pushrimkinetics_propulsion.csv)",
     )
-    p.add_argument("--out", metavar="DIR", default="results/measured", help="output directory")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        required=True,
+        help="output directory (results/measured is written by reproduce, with --froll estimate)",
+    )
     p.add_argument(
         "--froll",
         type=_froll,
@@ -84,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         write_pushes_csv,
     )
     from harness.measured.contact import MIN_ELBOW_DEG
-    from harness.measured.plot import plot_tangential_force
+    from harness.measured.plot import plot_tangential_force, write_tangential_force_csv
     from harness.measured.pushes import MIN_DURATION_S, THRESHOLD_NM
     from harness.measured.smartwheel import SmartWheelError
 
@@ -105,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     csv_path = write_pushes_csv(res, out / "pushes.csv")
     fig = plot_tangential_force(res, out / "ft_measured_vs_model.png")
+    series = write_tangential_force_csv(res, out / "ft_measured_vs_model.csv")
     for line in res.notes:
         print(line)
     print(
@@ -121,5 +127,6 @@ def run(args: argparse.Namespace) -> int:
         )
     print("(Ft: time means over the push, both sides [N]; measured = 2 x one wheel)")
     print(f"wrote {csv_path}")
+    print(f"wrote {series}")
     print(f"wrote {fig}" if fig else "no steady push analysed: no plot written")
     return 0

@@ -75,13 +75,14 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from harness.cli import load_params
+    from harness.commands import speed_tag
     from harness.render.backend import BackendError, use_backend
     from harness.render.options import ARROW_SCALE, RenderError, RenderOptions
 
     p = load_params(args.params)
     if args.speed is not None:
         p = p.replace(speed=args.speed)
-    out = Path(args.out or f"results/propulsion_v{p.speed:.1f}.mp4")
+    out = Path(args.out or f"results/propulsion_v{speed_tag(p.speed)}.mp4")
     opts = RenderOptions(
         width=args.width,
         height=args.height,
@@ -95,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
         opts.check()
         if out.suffix.lower() != ".mp4":
             raise RenderError(f"--out {str(out)!r}: the video must end in .mp4")
+        if args.strip and Path(args.strip).suffix.lower() not in (".png", ".svg", ".pdf"):
+            raise RenderError(f"--strip {args.strip!r}: the strip must end in .png, .svg or .pdf")
         if args.still is not None and not p.phi0_deg <= args.still <= p.phi_f_deg:
             raise RenderError(
                 f"--still {args.still!r} deg: must lie in the push arc "
@@ -119,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
             contributions = simulated_contributions(rep)
         res = render_video(rep, out, opts, contributions, args.still, progress=sys.stderr.isatty())
         strip = save_stick_figures(rep, args.strip) if args.strip else []
-    except (RenderError, ReachError) as exc:
+    except (RenderError, ReachError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     s = res.schedule

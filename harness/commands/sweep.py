@@ -8,25 +8,42 @@ HELP = "per-push summary at several constant speeds (CSV)"
 
 
 def speeds_arg(text: str) -> list[float]:
-    """Parse a comma-separated list of positive speeds [m/s]."""
-    try:
-        speeds = [float(s) for s in text.split(",") if s.strip()]
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(
-            f"--speeds {text!r}: not a comma-separated list of numbers"
-        ) from exc
-    bad = [s for s in speeds if not s > 0 or s != s]
-    if not speeds or bad:
-        raise argparse.ArgumentTypeError(f"--speeds {text!r}: every speed must be > 0 m/s")
+    """Parse a comma-separated list of positive speeds [m/s]; every item must be one."""
+    speeds = []
+    for k, item in enumerate(text.split(","), start=1):
+        try:
+            v = float(item)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"--speeds item {k} = {item.strip()!r}: not a number [m/s]"
+            ) from None
+        if not (v > 0 and v != float("inf")):
+            raise argparse.ArgumentTypeError(
+                f"--speeds item {k} = {v!r}: must be finite and > 0 [m/s]"
+            )
+        speeds.append(v)
     return speeds
+
+
+def samples_arg(text: str) -> int:
+    """Parse a number of samples (an integer >= 2)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--samples {text!r}: not an integer") from None
+    if n < 2:
+        raise argparse.ArgumentTypeError(f"--samples {n}: must be >= 2 (phi0 and phi_f at least)")
+    return n
 
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--speeds", type=speeds_arg, default=[0.5, 1.0, 1.5, 2.0], help="m/s, comma-separated"
     )
-    p.add_argument("--samples", type=int, default=161)
-    p.add_argument("--out", default="results/sweep.csv")
+    p.add_argument(
+        "--samples", type=samples_arg, default=161, help="wheel angles per push, phi0..phi_f"
+    )
+    p.add_argument("--out", default="results/sweep.csv", help="output CSV, one row per speed")
 
 
 def run(args: argparse.Namespace) -> int:

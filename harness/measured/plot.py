@@ -58,3 +58,28 @@ def plot_tangential_force(res: MeasuredResult, path: str | Path) -> Path | None:
     fig.savefig(path.with_suffix(".svg"))
     plt.close(fig)
     return path
+
+
+SERIES_COLUMNS = ("push", "t_rel_s", "phi_deg", "speed_mps", "Ft_meas_N", "Ft_model_N")
+
+
+def write_tangential_force_csv(res: MeasuredResult, path: str | Path) -> Path:
+    """The numbers behind :func:`plot_tangential_force`: one row per sample of each analysed
+    steady push (measured = one wheel × 2; the model at the same sample times)."""
+    import numpy as np
+
+    from harness.analytic.analysis import write_csv
+
+    rows = []
+    for r in res.steady_pushes:
+        a = r.analysis
+        if a is None:
+            continue
+        n = len(a.t_s)
+        rows.append(
+            np.column_stack(
+                [np.full(n, r.number), a.t_s, a.phi_deg, a.kinematics.xd, r.Ft_meas[:n], a.Ft_N]
+            )
+        )
+    table = np.vstack(rows) if rows else np.empty((0, len(SERIES_COLUMNS)))
+    return write_csv(path, SERIES_COLUMNS, table)

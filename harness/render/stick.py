@@ -119,15 +119,24 @@ def stick_figure(
         va="baseline",
         color="0.3",
     )
+    from matplotlib.lines import Line2D
+
+    handles = [
+        Line2D([], [], color=UPPER_ARM, lw=2.5, label="upper arm"),
+        Line2D([], [], color=FOREARM, lw=2.5, label="forearm"),
+        Line2D([], [], color=CHAIR, lw=1.5, alpha=0.6, label="chair link axle–shoulder"),
+        Line2D([], [], color="k", lw=2.0, label=f"rim force of the hands ({1 / scale:.0f} N/m)"),
+        Line2D([], [], color="0.75", lw=0.8, label="tyre (R2)"),
+        Line2D([], [], color="0.8", lw=0.6, ls="--", label="pushrim (R1)"),
+    ]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m] (ground frame)")
     ax.set_ylabel("y [m]")
     strip = f", figure i shifted by i·{spread:g} m" if spread else ""
     ax.set_title(
         f"Simulated push at v = {p.speed:g} m/s (MuJoCo replay of the {rep.torques} joint "
-        f"moments), φ = {phi_deg[0]:.0f}°…{phi_deg[-1]:.0f}°{strip}\n"
-        "upper arm (blue), forearm (red), chair link axle–shoulder (green); black: force of "
-        f"the hands on the rims, {1 / scale:.0f} N per metre",
+        f"moments), φ = {phi_deg[0]:.0f}°…{phi_deg[-1]:.0f}°{strip}",
         fontsize=10,
     )
     return fig

@@ -101,10 +101,18 @@ def push_frames(rep: PushReplay, contributions: Mapping[str, Any] | None = None)
         Ft=c["Ft"],
         Fr=c["Fr"],
         FEF=c["Ft"] / np.linalg.norm(tr.readout.F, axis=1),
-        FEF_analytic=np.asarray(rep.analytic.FEF, dtype=float),
+        FEF_analytic=_analytic_fef(rep),
         vectors=vectors,
         styles=styles,
     )
+
+
+def _analytic_fef(rep: PushReplay) -> Array:
+    """The analytic FEF of the solution that was replayed (optimal or F_r = 0)."""
+    a = rep.analytic
+    if rep.torques == "tangential":
+        return forces.fef(np.column_stack([a.Fx_tan_N, a.Fy_tan_N]), a.x_m, a.params)
+    return np.asarray(a.FEF, dtype=float)
 
 
 def readout_lines(pf: PushFrames, i: int, slowmo: float | None) -> list[str]:

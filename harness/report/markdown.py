@@ -7,9 +7,23 @@ from pathlib import Path
 import mujoco
 
 
-def write_report(out: Path, res, video: bool = True) -> Path:
-    """Write ``out/REPORT.md`` from computed :class:`~harness.report.reproduce.Results`."""
+def cell(text: str) -> str:
+    """Text safe inside a Markdown table cell (``|`` escaped)."""
+    return str(text).replace("|", "\\|")
+
+
+def write_report(out: Path, res, video_note: str = "") -> Path:
+    """Write ``out/REPORT.md`` from computed :class:`~harness.report.reproduce.Results`.
+
+    ``video_note`` is empty when the video was rendered, else why it is missing; an older
+    video still in ``out`` is linked as such."""
+    import os
+
+    from harness.report.reproduce import VIDEO
     from harness.sim.validate import markdown_table
+
+    notes = Path(__file__).resolve().parents[2] / "docs" / "seed-notes.md"
+    notes_link = Path(os.path.relpath(notes, out.resolve())).as_posix()
 
     a = res.analysis
     n_pass = sum(c.passed for c in res.checks)
@@ -26,8 +40,8 @@ def write_report(out: Path, res, video: bool = True) -> Path:
         "|---|---|---|---|---|",
     ]
     for c in res.claims:
-        verdict = "agreed" if c.agreed else "differs"
-        lines.append(f"| {c.claim} | {c.paper} | {c.ours} | {verdict} | {c.how} |")
+        row = (c.claim, c.paper, c.ours, c.verdict, c.how)
+        lines.append("| " + " | ".join(cell(x) for x in row) + " |")
     lines += [
         "",
         "The literature range is the paper's own comparison: our mean FEF lies slightly above it,",
@@ -48,7 +62,7 @@ def write_report(out: Path, res, video: bool = True) -> Path:
         "The printed hand–rim constraint cannot reach φf = 145° with the Table 1 dimensions, and",
         "the printed k_G cancels the rolling resistance. The code uses the physically consistent",
         "readings (shoulder 0.05 m ahead of the axle; k_G gravity only), which reproduce the",
-        "paper's results. Evidence and numbers: [docs/seed-notes.md](../docs/seed-notes.md).",
+        f"paper's results. Evidence and numbers: [docs/seed-notes.md]({notes_link}).",
         "",
         "## Figures",
         "",
@@ -74,14 +88,17 @@ def write_report(out: Path, res, video: bool = True) -> Path:
         "",
     ]
     lines += measured_section(res.measured)
-    if video:
+    lines += ["## Video", ""]
+    if not video_note:
         lines += [
-            "## Video",
-            "",
-            "[propulsion_v1.0.mp4](propulsion_v1.0.mp4): the simulated push at 1.0 m/s from the",
-            "side camera, with the rim force and its components.",
-            "",
+            f"[{VIDEO}]({VIDEO}): the simulated push at 1.0 m/s from the side camera, with the",
+            "rim force and its components (`python -m harness render --speed 1.0`).",
         ]
+    elif (out / VIDEO).is_file():
+        lines += [f"[{VIDEO}]({VIDEO}) is from an earlier run; this run's video was {video_note}."]
+    else:
+        lines += [f"The video was {video_note}."]
+    lines.append("")
     path = out / "REPORT.md"
     path.write_text("\n".join(lines))
     return path
@@ -103,8 +120,10 @@ def measured_section(res) -> list[str]:
         "## Measured speed profiles (the paper's next step)",
         "",
         "The framework on a real SmartWheel recording (`data/smartwheel/`, Kinetics Toolkit,",
-        "Apache-2.0): `python -m harness measured --froll estimate`; per push in",
-        "[measured/pushes.csv](measured/pushes.csv). Measured forces are one wheel × 2.",
+        "Apache-2.0): `python -m harness measured --out results/measured --froll estimate`;",
+        "per push in [measured/pushes.csv](measured/pushes.csv), per sample in",
+        "[measured/ft_measured_vs_model.csv](measured/ft_measured_vs_model.csv). Measured",
+        "forces are one wheel × 2.",
         "",
         f"- pushes found: {len(res.pushes)}, steady and analysed: {len(rows)} "
         f"(mean speed {speed.mean():.3f} m/s, {speed.min():.3f}–{speed.max():.3f}); "

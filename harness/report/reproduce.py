@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +28,7 @@ TABLES = (
     "claims.csv",
     "validation.json",
     "measured/pushes.csv",
+    "measured/ft_measured_vs_model.csv",
 )
 FIGURES = (
     "fig2_stick_figures.png",
@@ -82,6 +83,7 @@ def compute(p: Params, step: Step) -> Results:
 def write_tables(out: str | Path, p: Params | None = None, step: Step | None = None) -> Results:
     """Write every table of results/ into ``out``; return what they were made of."""
     from harness.measured.analysis import write_pushes_csv
+    from harness.measured.plot import write_tangential_force_csv
     from harness.sim.compare import write_compare
     from harness.sim.validate import write_reports
 
@@ -106,6 +108,7 @@ def write_tables(out: str | Path, p: Params | None = None, step: Step | None = N
     _write_claims(res.claims, out / "claims.csv")
     write_reports(res.checks, out / "validation.json", out / "validation.md")
     write_pushes_csv(res.measured, out / "measured" / "pushes.csv")
+    write_tangential_force_csv(res.measured, out / "measured" / "ft_measured_vs_model.csv")
     return res
 
 
@@ -133,12 +136,9 @@ def _write_claims(claims: list, path: Path) -> None:
 
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["claim", "paper", "ours", "agreed", "how"])
+        w.writerow(["claim", "paper", "ours", "verdict", "how"])
         for c in claims:
-            d = asdict(c)
-            w.writerow(
-                [d["claim"], d["paper"], d["ours"], "agreed" if c.agreed else "differs", d["how"]]
-            )
+            w.writerow([c.claim, c.paper, c.ours, c.verdict, c.how])
 
 
 def write_figures(out: Path, res: Results) -> None:
@@ -174,19 +174,21 @@ def reproduce(out: str | Path = "results", p: Params | None = None, video: bool 
     res = write_tables(out, p, step)
     step("figures")
     write_figures(out, res)
+    video_note = "not rendered (--no-video)"
     if video:
         step("video (offscreen rendering)")
-        write_video(out / VIDEO, res.params)
+        video_note = write_video(out / VIDEO, res.params)
     step("REPORT.md")
-    write_report(out, res, video=video)
+    write_report(out, res, video_note)
     bar.update(1)
     bar.close()
     return time.perf_counter() - t0
 
 
-def write_video(path: Path, p: Params) -> None:
-    """The propulsion video at 1.0 m/s, small (a few hundred kB), in a subprocess so that the
-    rendering backend is chosen before MuJoCo is imported."""
+def write_video(path: Path, p: Params) -> str:
+    """The propulsion video at 1.0 m/s with ``render``'s defaults, in a subprocess so that
+    the rendering backend is chosen before MuJoCo is imported. Returns "" on success, or why
+    it failed (printed, and said in REPORT.md); a stale video of a failed run is removed."""
     import subprocess
     import sys
     import tempfile
@@ -194,6 +196,12 @@ def write_video(path: Path, p: Params) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         params = Path(tmp) / "params.json"
         p.replace(speed=1.0).save(params)
-        cmd = [sys.executable, "-m", "harness", "render", "--params", str(params), "--speed", "1.0",
-               "--width", "480", "--height", "360", "--fps", "30", "--out", str(path)]  # fmt: skip
-        subprocess.run(cmd, check=True, capture_output=True, text=True)
+        cmd = [sys.executable, "-m", "harness", "render", "--params", str(params),
+               "--speed", "1.0", "--out", str(path)]  # fmt: skip
+        run = subprocess.run(cmd, capture_output=True, text=True)
+    if run.returncode == 0:
+        return ""
+    path.unlink(missing_ok=True)
+    reason = (run.stderr.strip().splitlines() or [f"exit status {run.returncode}"])[-1]
+    print(f"video not rendered: {run.stderr.strip()}", file=sys.stderr)
+    return f"not rendered: {reason}"

@@ -51,6 +51,7 @@ def rig_model(p: Params, timestep: float | None = None) -> mujoco.MjModel:
     fly.mass = FLYWHEEL_MASS
     fly.inertia = [1.0, 1.0, 1.0]
     fly.explicitinertial = True
+    fly.gravcomp = 1.0  # on a slope the flywheel must not roll downhill: only the chair has weight
     drive = spec.add_equality(
         name="drive", type=mujoco.mjtEq.mjEQ_JOINT, name1="x", name2="flywheel"
     )

@@ -115,7 +115,9 @@ def apply_params(spec: mujoco.MjSpec, p: Params) -> mujoco.MjSpec:
     upper.pos = [p.h, 0.0, p.v]
     upper.mass = p.m_B
     upper.ipos = [0.0, 0.0, -p.b]
-    upper.inertia = [p.J_B, p.J_B, upper.inertia[2]]
+    # Only the inertia about the hinge axis (y) enters the planar dynamics; the axial one
+    # (z, along the segment) is the file's, capped so the triangle inequality holds.
+    upper.inertia = [p.J_B, p.J_B, min(upper.inertia[2], p.J_B)]
     y = spec.geom("upper_arm").fromto[1]
     _set_capsule(spec, "upper_arm", (0.0, y, 0.0), (0.0, y, -p.B))
 
@@ -123,7 +125,7 @@ def apply_params(spec: mujoco.MjSpec, p: Params) -> mujoco.MjSpec:
     fore.pos = [0.0, 0.0, -p.B]
     fore.mass = p.m_A
     fore.ipos = [0.0, 0.0, -p.a]
-    fore.inertia = [p.J_A, p.J_A, fore.inertia[2]]
+    fore.inertia = [p.J_A, p.J_A, min(fore.inertia[2], p.J_A)]
     y = spec.geom("forearm").fromto[1]
     _set_capsule(spec, "forearm", (0.0, y, 0.0), (0.0, y, -p.A))
     spec.geom("hand").pos = [0.0, y, -p.A]

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from harness.analytic.analysis import Analysis, analyze
 from harness.analytic.kinematics import ConstantSpeed, MotionProfile
-from harness.params import Params
+from harness.params import ParameterError, Params
 from harness.sim import model as sim_model
 
 Array = NDArray[np.float64]
@@ -32,6 +32,12 @@ class SimulationError(RuntimeError):
 
 #: A hand–rim gap above this stops the run [m] (the validation tolerance is 1e-5 m).
 GAP_LIMIT = 1e-3
+
+#: Slowest mean push speed the open-loop replay is validated at [m/s]. Slower pushes last so
+#: long that the replay drifts off the analytic path (at 0.01 m/s the speed falls away after
+#: about 17 s and the friction loss leaves its saturated zone); 0.05 m/s holds the speed to
+#: 4e-7 m/s.
+MIN_SPEED = 0.05
 
 
 @contextlib.contextmanager
@@ -237,13 +243,20 @@ def replay(
     ``torques`` selects the optimal (Eq. 6) or the F_r = 0 joint moments. The start state is
     the keyframe for constant speed, or the analytic state at t = 0 of ``profile``. The
     model's timestep is shortened (by less than one part in the number of steps) so that the
-    run ends exactly at the push end (see :func:`stage_times`).
+    run ends exactly at the push end (see :func:`stage_times`); a model passed as ``m`` keeps
+    that timestep. Pushes slower than :data:`MIN_SPEED` on average are refused.
     """
     p = p or Params()
     profile = profile or ConstantSpeed(p.speed)
     cols = torque_columns(torques)
-    m = m or sim_model.build(p, timestep=timestep)
     t_end = profile.end_time(p)
+    if p.push_distance / t_end < MIN_SPEED:
+        raise ParameterError(
+            f"speed: the push's mean speed {p.push_distance / t_end:.4g} m/s is below "
+            f"{MIN_SPEED:g} m/s, the slowest the MuJoCo replay is validated at (the analytic "
+            "framework has no such limit)"
+        )
+    m = m or sim_model.build(p, timestep=timestep)
     steps, m.opt.timestep, ts = stage_times(t_end, timestep or m.opt.timestep)
     stages = analyze(p, profile=profile, times=ts)
     table = np.column_stack([getattr(stages, cols[0]), getattr(stages, cols[1])])

@@ -35,6 +35,7 @@ TOL_PART = 5e-3  # max |F_part,sim − F_part| / peak |F|
 TOL_PART_SUM = 5e-3  # max |ΣF_part,sim − F_sim| / peak |F|
 TOL_RADIAL_TAN = 5e-3  # max |F_r,sim| / peak |F| for the F_r = 0 torques
 TOL_PROFILE_SPEED = 1e-2  # max |ẋ − ẋ_profile| / mean speed
+TOL_ROLLING = 1e-6  # [N], max |F_roll,sim − F_roll|: the friction loss saturated throughout
 DYNAMICS_SAMPLES = 64
 
 
@@ -103,7 +104,14 @@ def replay_checks(
         Check.of(f"rim_force_rms_{tag}", rms, TOL_FORCE_RMS, "of peak"),
         Check.of(f"rim_force_max_{tag}", mx, TOL_FORCE_MAX, "of peak"),
         Check.of(f"hand_rim_gap_{tag}", tr.readout.gap.max(), TOL_GAP, "m"),
+        rolling_check(rep, tag),
     ]
+
+
+def rolling_check(rep: PushReplay, tag: str) -> Check:
+    """The simulated rolling resistance (friction loss on x) is F_roll at every state."""
+    err = np.abs(rep.trajectory.readout.F_roll - rep.analytic.params.F_roll).max()
+    return Check.of(f"rolling_resistance_{tag}", err, TOL_ROLLING, "N")
 
 
 def decomposition_checks(rep: PushReplay, tag: str) -> list[Check]:
@@ -158,9 +166,16 @@ def dynamics_checks(p: Params, samples: int = DYNAMICS_SAMPLES, seed: int = 0) -
     Ma = amodel.mass_matrix(beta, alpha, p)
     ba = amodel.coriolis(beta, alpha, qd[:, 1], qd[:, 2], p) - amodel.gravity(beta, alpha, p)
     return [
-        Check.of("mass_matrix_vs_table2", np.abs(M - Ma).max() / np.abs(Ma).max(), TOL_DYNAMICS),
-        Check.of("bias_vs_table2", np.abs(bias - ba).max() / np.abs(ba).max(), TOL_DYNAMICS),
+        Check.of("mass_matrix_vs_table2", entrywise_error(M, Ma), TOL_DYNAMICS),
+        Check.of("bias_vs_table2", entrywise_error(bias, ba), TOL_DYNAMICS),
     ]
+
+
+def entrywise_error(a: Array, b: Array, floor: float = 1e-6) -> float:
+    """max |a − b| / (|b| + floor·max|b|), entry by entry: each entry relative to itself,
+    with a floor for entries that vanish (cos β = 0, a velocity at rest)."""
+    scale = np.abs(b) + floor * np.abs(b).max()
+    return float((np.abs(a - b) / scale).max())
 
 
 def profile_checks(p: Params, profile: MotionProfile, tag: str = "profile") -> list[Check]:
@@ -181,6 +196,7 @@ def profile_checks(p: Params, profile: MotionProfile, tag: str = "profile") -> l
         Check.of(f"rim_force_rms_{tag}", rms, TOL_FORCE_RMS, "of peak"),
         Check.of(f"rim_force_max_{tag}", mx, TOL_FORCE_MAX, "of peak"),
         Check.of(f"hand_rim_gap_{tag}", tr.readout.gap.max(), TOL_GAP, "m"),
+        rolling_check(rep, tag),
     ]
 
 

@@ -1,0 +1,46 @@
+"""The CLI's contract for bad input: a one-line error naming the option, the value and the
+limit, exit status 2, no traceback; nothing silently dropped."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args: str, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "harness", *args], capture_output=True, text=True, cwd=cwd
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["sweep", "--speeds", "1,,2"], "--speeds item 2 = '': not a number"),
+        (["sweep", "--speeds", "1,-2"], "--speeds item 2 = -2.0: must be finite and > 0"),
+        (["analyze", "--samples", "1"], "--samples 1: must be >= 2"),
+        (["analyze", "--profile", "p.csv"], "--out is required with --profile"),
+        (["analyze", "--smoothing", "spline"], "apply to --profile only"),
+        (["analyze", "--speed", "-1"], "parameter 'speed' = -1.0: must be > 0"),
+        (["analyze", "--params", "missing.toml"], "parameter file 'missing.toml' does not exist"),
+        (
+            ["validate", "--speeds", "0.01", "--no-profile", "--no-measured", "--json", "v.json"],
+            "0.01 m/s is below 0.05 m/s",
+        ),
+    ],  # fmt: skip
+)
+def test_bad_input_is_a_clear_error(tmp_path, args: list[str], message: str) -> None:
+    r = run(*args, cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert message in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_reach_error_from_a_parameter_file(tmp_path) -> None:
+    (tmp_path / "far.toml").write_text("phi_f_deg = 170.0\n")
+    r = run("analyze", "--params", "far.toml", "--out", "a.csv", cwd=tmp_path)
+    assert r.returncode == 2
+    assert "phi = 150.969 deg" in r.stderr and "A + B = 0.5863 m" in r.stderr
+    assert not (tmp_path / "a.csv").exists()
