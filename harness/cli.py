@@ -51,7 +51,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in commands():
         module = importlib.import_module(f"harness.commands.{name}")
-        sp = sub.add_parser(name, help=module.HELP, description=module.__doc__)
+        description = (module.__doc__ or module.HELP).replace("``", "")
+        sp = sub.add_parser(
+            name,
+            help=module.HELP,
+            description=description,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
         sp.add_argument(
             "--params",
             metavar="FILE",

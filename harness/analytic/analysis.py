@@ -215,6 +215,7 @@ def summarize(r: Analysis) -> dict[str, float]:
     out["tau_e_peak_Nm"] = _signed_peak(r.tau_e_Nm)
     out["tau_s_mean_Nm"] = mean(r.tau_s_Nm)
     out["tau_e_mean_Nm"] = mean(r.tau_e_Nm)
+    out["elbow_flexion_min_deg"] = float(np.min(r.alpha_deg - r.beta_deg))
     out["J_mean_N2m2"] = mean(r.J)
     out["J_tan_mean_N2m2"] = mean(r.J_tan)
     return out

@@ -95,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
     s = summarize(result)
     print(
         f"wrote {out}: {len(result)} samples, mean FEF {100 * s['FEF_mean']:.1f} %, "
-        f"peak |F| {s['F_peak_N']:.1f} N"
+        f"peak |F| {s['F_peak_N']:.1f} N, "
+        f"least elbow flexion {s['elbow_flexion_min_deg']:.1f} deg"
     )
     return 0
