@@ -15,7 +15,8 @@
     <default class="wheelchair_user">
       <!-- A closed loop loaded by ~100 N: timeconst 2 ms (10 timesteps, above MuJoCo's 2-step
            stability floor) and impedance 0.9999 (MuJoCo's maximum) keep the hand-rim gap
-           below 1e-7 m and the constraint-force error near 1e-4 relative. MuJoCo's default
+           below 1e-8 m and the rim-force error below 1e-4 of its peak (results/validation.json).
+           MuJoCo's default
            (0.02 s, 0.9) lets the loop stretch by millimetres under these forces. -->
       <equality solref="0.002 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
       <joint damping="0" armature="0"/>

@@ -140,3 +140,16 @@ def test_faults_stop_the_run_naming_time_and_check(tmp_path, monkeypatch) -> Non
     mujoco.mj_step(m, d)
     with pytest.raises(SimulationError, match="MuJoCo warning mjWARN_BADQACC"):
         check_step(m, d)
+
+
+def test_torques_beyond_the_motor_range_are_refused_not_clipped() -> None:
+    """At 7 m/s the optimal elbow moment exceeds the motors' ±500 N·m ctrlrange."""
+    with pytest.raises(ParameterError, match=r"motor 'elbow'.*outside its ctrlrange \[-500, 500\]"):
+        replay(Params(speed=7.0))
+
+
+def test_tangential_replay_is_compared_with_the_tangential_solution() -> None:
+    rep = replay(torques="tangential")
+    assert np.allclose(rep.analytic_F[:, 0], rep.analytic.Fx_tan_N)
+    rms, mx = force_errors(rep)
+    assert mx < 5e-3

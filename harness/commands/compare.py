@@ -11,7 +11,12 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
     )
-    p.add_argument("--torques", choices=("optimal", "tangential"), default="optimal")
+    p.add_argument(
+        "--torques",
+        choices=("optimal", "tangential"),
+        default="optimal",
+        help="joint moments replayed and compared: optimal (Eq. 6) or the F_r = 0 solution",
+    )
     p.add_argument(
         "--out",
         default=None,

@@ -26,12 +26,14 @@ def compare_table(rep: PushReplay) -> Array:
     tr = rep.trajectory
     p = a.params
     F = tr.readout.F
+    Fa = rep.analytic_F  # the replayed solution: optimal, or F_r = 0
     Ft, Fr = amodel.radial_tangential(F[:, 0], F[:, 1], tr.x, p)
+    Ft_a, Fr_a = amodel.radial_tangential(Fa[:, 0], Fa[:, 1], a.x_m, p)
     return np.column_stack(
         [
             np.degrees(tr.phi(p)), tr.t,
-            a.Fx_N, F[:, 0], a.Fy_N, F[:, 1],
-            a.Ft_N, Ft, a.Fr_N, Fr,
+            Fa[:, 0], F[:, 0], Fa[:, 1], F[:, 1],
+            Ft_a, Ft, Fr_a, Fr,
         ]
     )  # fmt: skip
 
@@ -43,17 +45,18 @@ def write_compare(
     table = compare_table(rep)
     csv_path = write_csv(csv_path, COMPARE_COLUMNS, table)
     png_path = Path(png_path) if png_path else csv_path.with_suffix(".png")
-    plot_compare(table, rep.analytic.params.speed, png_path)
+    plot_compare(table, rep.analytic.params.speed, png_path, rep.torques)
     return csv_path, png_path
 
 
-def plot_compare(table: Array, speed: float, png_path: Path) -> None:
+def plot_compare(table: Array, speed: float, png_path: Path, torques: str = "optimal") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     phi = table[:, 0]
+    label = "" if torques == "optimal" else " (F_r = 0 joint moments)"
     fig, ax = plt.subplots(figsize=(8, 5.4), dpi=160)
     colors = {"Fx": "tab:blue", "Fy": "tab:orange", "Ft": "tab:green", "Fr": "tab:red"}
     for j, name in enumerate(("Fx", "Fy", "Ft", "Fr")):
@@ -70,7 +73,7 @@ def plot_compare(table: Array, speed: float, png_path: Path) -> None:
         )
     ax.set_xlabel("wheel angle φ [deg]")
     ax.set_ylabel("force of the hands on the pushrims [N]")
-    ax.set_title(f"Analytic inverse dynamics vs MuJoCo replay, v = {speed:g} m/s")
+    ax.set_title(f"Analytic inverse dynamics vs MuJoCo replay, v = {speed:g} m/s{label}")
     ax.axhline(0.0, color="k", lw=0.5)
     ax.legend(ncol=2, fontsize=8)
     ax.grid(alpha=0.3)

@@ -146,20 +146,29 @@ def read_states(
     return Readout(F, F_roll, gap, hand)
 
 
-def check_step(m: mujoco.MjModel, d: mujoco.MjData) -> None:
-    """Raise SimulationError on a MuJoCo warning, a NaN state or a hand–rim gap over the limit."""
+#: Steps between fault checks (a check costs about as much as a step).
+CHECK_EVERY = 64
+
+
+def check_step(m: mujoco.MjModel, d: mujoco.MjData, t_good: float | None = None) -> None:
+    """Raise SimulationError on a MuJoCo warning, a NaN state or a hand–rim gap over the limit.
+
+    ``t_good`` is the time of the last state that passed; the error then names the interval
+    in which the fault arose (after a bad acceleration MuJoCo resets the state and its time)."""
+    since = "" if t_good is None else f" (state good at t = {t_good:.5f} s)"
     for i in range(int(mujoco.mjtWarning.mjNWARNING)):
         if d.warning[i].number > 0:
             name = mujoco.mjtWarning(i).name
             raise SimulationError(
-                f"t = {d.time:.5f} s: MuJoCo warning {name} (info {d.warning[i].lastinfo})"
+                f"t = {d.time:.5f} s{since}: MuJoCo warning {name} (info {d.warning[i].lastinfo})"
             )
     if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
-        raise SimulationError(f"t = {d.time:.5f} s: state is not finite (NaN check)")
+        raise SimulationError(f"t = {d.time:.5f} s{since}: state is not finite (NaN check)")
     gap = float(np.linalg.norm(d.site("hand").xpos - d.site("rim").xpos))
     if gap > GAP_LIMIT:
         raise SimulationError(
-            f"t = {d.time:.5f} s: hand-rim gap {gap:.3e} m exceeds {GAP_LIMIT:g} m (gap check)"
+            f"t = {d.time:.5f} s{since}: hand-rim gap {gap:.3e} m exceeds {GAP_LIMIT:g} m "
+            "(gap check)"
         )
 
 
@@ -208,8 +217,8 @@ def simulate(
             t[i] = d.time
             qpos[i] = d.qpos
             qvel[i] = d.qvel
-            if i % 64 == 0 or i == n - 1:
-                check_step(m, d)
+            if i % CHECK_EVERY == 0 or i == n - 1:
+                check_step(m, d, t[max(0, i - CHECK_EVERY)])
     return t, qpos, qvel, ctrl
 
 
@@ -221,6 +230,14 @@ class PushReplay:
     analytic: Analysis
     t_end: float  # analytic time at which φ reaches φf [s]
     torques: str
+
+    @property
+    def analytic_F(self) -> Array:
+        """(N, 2) analytic rim force of the solution that was replayed (optimal or F_r = 0)."""
+        a = self.analytic
+        if self.torques == "tangential":
+            return np.column_stack([a.Fx_tan_N, a.Fy_tan_N])
+        return np.column_stack([a.Fx_N, a.Fy_N])
 
 
 def torque_columns(torques: str) -> tuple[str, str]:
@@ -260,12 +277,29 @@ def replay(
     steps, m.opt.timestep, ts = stage_times(t_end, timestep or m.opt.timestep)
     stages = analyze(p, profile=profile, times=ts)
     table = np.column_stack([getattr(stages, cols[0]), getattr(stages, cols[1])])
+    check_ctrlrange(m, table, ts)
     d = mujoco.MjData(m)
     set_start(m, d, stages, 0)
     t, qpos, qvel, ctrl = simulate(m, d, steps, table)
     readout = read_states(m, t, qpos, qvel, ctrl)
     traj = Trajectory(t, qpos, qvel, ctrl, readout, m)
     return PushReplay(traj, analyze(p, profile=profile, times=t), t_end, torques)
+
+
+def check_ctrlrange(m: mujoco.MjModel, table: Array, ts: Array) -> None:
+    """Refuse torques beyond a motor's ctrlrange: MuJoCo would clip them silently."""
+    for j in range(m.nu):
+        if not m.actuator_ctrllimited[j]:
+            continue
+        lo, hi = m.actuator_ctrlrange[j]
+        bad = (table[:, j] < lo) | (table[:, j] > hi)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ParameterError(
+                f"motor {m.actuator(j).name!r}: the analytic joint moment {table[i, j]:.1f} N*m "
+                f"at t = {ts[i]:.4f} s is outside its ctrlrange [{lo:g}, {hi:g}] N*m "
+                "(mjcf/wheelchair_user.xml); MuJoCo would clip it"
+            )
 
 
 def set_start(m: mujoco.MjModel, d: mujoco.MjData, a: Analysis, i: int) -> None:

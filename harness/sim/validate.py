@@ -60,15 +60,15 @@ def _speed_tag(v: float) -> str:
 
 
 def peak_force(rep: PushReplay) -> float:
-    a = rep.analytic
-    return float(np.hypot(a.Fx_N, a.Fy_N).max())
+    """Peak analytic |F| [N] of the replayed solution (optimal or F_r = 0)."""
+    return float(np.hypot(*rep.analytic_F.T).max())
 
 
 def force_errors(rep: PushReplay, F: Array | None = None) -> tuple[float, float]:
-    """(RMS, max) of |F_sim − F_analytic| / peak |F| over the logged states."""
-    a = rep.analytic
+    """(RMS, max) of |F_sim − F_analytic| / peak |F| over the logged states, against the
+    analytic solution that was replayed."""
     F = rep.trajectory.readout.F if F is None else F
-    e = np.hypot(F[:, 0] - a.Fx_N, F[:, 1] - a.Fy_N)
+    e = np.linalg.norm(F - rep.analytic_F, axis=1)
     peak = peak_force(rep)
     return float(np.sqrt(np.mean(e**2)) / peak), float(e.max() / peak)
 
@@ -142,16 +142,19 @@ def decomposition_checks(rep: PushReplay, tag: str) -> list[Check]:
 
 
 def tangential_checks(p: Params, tag: str) -> list[Check]:
-    """The F_r = 0 joint moments replayed: speed held and the simulated radial force."""
+    """The F_r = 0 joint moments replayed: speed held, the simulated radial force and the rim
+    force against the F_r = 0 solution, relative to that solution's peak |F|."""
     rep = replay(p, torques="tangential")
     tr = rep.trajectory
     _, Fr = amodel.radial_tangential(tr.readout.F[:, 0], tr.readout.F[:, 1], tr.x, p)
-    peak = peak_force(rep)
+    peak = peak_force(rep)  # of the F_r = 0 solution
+    _, mx = force_errors(rep)
     return [
         Check.of(f"tangential_speed_held_{tag}", np.abs(tr.xd - p.speed).max(), TOL_SPEED, "m/s"),
         Check.of(
             f"tangential_radial_force_{tag}", np.abs(Fr).max() / peak, TOL_RADIAL_TAN, "of peak"
         ),
+        Check.of(f"tangential_rim_force_max_{tag}", mx, TOL_FORCE_MAX, "of peak"),
     ]
 
 
