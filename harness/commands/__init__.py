@@ -4,6 +4,25 @@
 Command modules import MuJoCo (and the rest of the heavy stack) inside ``run`` only.
 """
 
+import argparse
+
+
+def add_speed_argument(p: argparse.ArgumentParser) -> None:
+    """``--speed``: a constant speed overriding the parameter set's [m/s]."""
+    p.add_argument(
+        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
+    )
+
+
+def add_torques_argument(p: argparse.ArgumentParser) -> None:
+    """``--torques``: which analytic joint moments the MuJoCo replay applies."""
+    p.add_argument(
+        "--torques",
+        choices=("optimal", "tangential"),
+        default="optimal",
+        help="joint moments replayed: optimal (Eq. 6) or the F_r = 0 solution",
+    )
+
 
 def speed_tag(speed: float) -> str:
     """The speed in default file names: ``1.0`` → ``"1.0"``, ``1.25`` → ``"1.25"`` [m/s]."""

@@ -5,15 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 
+from harness.commands import add_speed_argument
 from harness.commands.sweep import samples_arg
 
 HELP = "analytic inverse dynamics and decomposition over one push (CSV)"
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
-    )
+    add_speed_argument(p)
     p.add_argument(
         "--samples",
         type=samples_arg,

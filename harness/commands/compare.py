@@ -4,19 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from harness.commands import add_speed_argument, add_torques_argument
+
 HELP = "analytic and simulated rim forces side by side (CSV + PNG)"
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
-    )
-    p.add_argument(
-        "--torques",
-        choices=("optimal", "tangential"),
-        default="optimal",
-        help="joint moments replayed and compared: optimal (Eq. 6) or the F_r = 0 solution",
-    )
+    add_speed_argument(p)
+    add_torques_argument(p)
     p.add_argument(
         "--out",
         default=None,

@@ -10,19 +10,14 @@ from __future__ import annotations
 import argparse
 import sys
 
+from harness.commands import add_speed_argument, add_torques_argument
+
 HELP = "offscreen MP4 (EGL or OSMesa) of the simulated push with pushrim force arrows"
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--speed", type=float, default=None, help="constant speed [m/s] (default: params)"
-    )
-    p.add_argument(
-        "--torques",
-        choices=("optimal", "tangential"),
-        default="optimal",
-        help="joint moments replayed: optimal (Eq. 6) or the F_r = 0 solution",
-    )
+    add_speed_argument(p)
+    add_torques_argument(p)
     p.add_argument(
         "--backend",
         choices=("auto", "egl", "osmesa"),
